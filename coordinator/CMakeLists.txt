@@ -1,0 +1,8 @@
+add_library(partita_coordinator_lib STATIC src/run_config.cpp)
+target_include_directories(partita_coordinator_lib PUBLIC include)
+target_link_libraries(partita_coordinator_lib PUBLIC partita_coupling)
+target_compile_options(partita_coordinator_lib PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(partita_coordinator src/coordinator.cpp)
+target_link_libraries(partita_coordinator PRIVATE partita_coordinator_lib)
+target_compile_options(partita_coordinator PRIVATE ${PARTITA_WARNINGS})

@@ -1,0 +1,392 @@
+// The lock-step coordinator: waits for every node of the case, checks that they fit
+// together, publishes the run plan, then drives every step (and coupling iteration)
+// by one StepCommand and waits for every node's StepReport before the next one.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "partita/coordinator/run_config.hpp"
+
+namespace partita {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted.store(true); }
+
+struct RunFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct NodeState {
+  contract::Participant announcement;
+  std::string prefix;  // DDS GUID prefix of its participant
+};
+
+class Coordinator {
+ public:
+  Coordinator(RunConfig config, std::string run_id, std::string output_dir, const DdsOptions& dds)
+      : config_(std::move(config)), run_id_(std::move(run_id)), output_dir_(std::move(output_dir)),
+        session_(dds, "coordinator") {
+    announce_reader_ = session_.reader<contract::Participant>(topics::kParticipant, TopicKind::Static);
+    report_reader_ = session_.reader<contract::StepReport>(topics::kStepReport, TopicKind::Stream);
+    command_writer_ = session_.writer<contract::StepCommand>(topics::kStepCommand, TopicKind::Stream);
+    plan_writer_ = session_.writer<contract::RunPlan>(topics::kRunPlan, TopicKind::Static);
+    monitor_writer_ = session_.writer<contract::Monitor>(topics::kMonitor, TopicKind::Stream);
+    for (const auto& n : config_.nodes) expected_.insert(n.instance);
+  }
+
+  int run() {
+    std::filesystem::create_directories(output_dir_);
+    spdlog::info("coordinator: run '{}' on DDS domain {} partition {}, waiting for {} node(s): {}", run_id_,
+                 session_.domain(), session_.partition(), expected_.size(), fmt::join(expected_, ", "));
+    try {
+      discover();
+      const contract::RunPlan plan = build_plan(config_, run_id_, announcements());
+      plan_writer_.write(plan);
+      for (const auto& b : plan.bindings())
+        spdlog::info("coordinator: {} reads {} mesh '{}' from {}{}", b.consumer(), b.topic(), b.mesh_id(),
+                     b.producer(), b.lagged() ? " (feedback: previous iteration)" : "");
+      wait_for_matching();
+      open_histories();
+      drive();
+      stop_all();
+      spdlog::info("coordinator: run '{}' finished: {} steps, {} coupling iterations in {:.2f} s", run_id_,
+                   config_.steps, total_iterations_, seconds_since(start_));
+      return 0;
+    } catch (const PlanError& e) {
+      spdlog::error("coordinator: the nodes do not fit together: {}", e.what());
+      stop_all();
+      return 2;
+    } catch (const RunFailure& e) {
+      spdlog::error("coordinator: run failed: {}", e.what());
+      stop_all();
+      return 1;
+    }
+  }
+
+ private:
+  static double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+  std::vector<contract::Participant> announcements() const {
+    std::vector<contract::Participant> out;
+    for (const auto& [name, n] : nodes_) out.push_back(n.announcement);
+    return out;
+  }
+
+  std::string describe(const std::string& instance) const {
+    auto it = nodes_.find(instance);
+    if (it == nodes_.end()) return fmt::format("node '{}'", instance);
+    const auto& a = it->second.announcement;
+    return fmt::format("node '{}' (role {}, pid {} on {})", instance, a.role(), a.pid(), a.host());
+  }
+
+  void poll_common() {
+    if (g_interrupted.load()) throw RunFailure("interrupted by signal");
+    for (auto& r : announce_reader_.take_all()) {
+      const auto& a = r.data;
+      if (a.run_id() != run_id_) continue;
+      if (!expected_.count(a.instance())) {
+        spdlog::warn("coordinator: ignoring node '{}' (role {}), which the case does not list", a.instance(), a.role());
+        continue;
+      }
+      if (a.contract() != kContractVersion)
+        throw RunFailure(fmt::format("node '{}' speaks contract version {}, this coordinator speaks {}", a.instance(),
+                                     a.contract(), kContractVersion));
+      for (const auto& n : config_.nodes)
+        if (n.instance == a.instance() && !n.role.empty() && n.role != a.role())
+          throw RunFailure(fmt::format("{}: node '{}' announces role '{}', the case expects '{}'", config_.case_file,
+                                       a.instance(), a.role(), n.role));
+      if (nodes_.count(a.instance()) && nodes_[a.instance()].prefix != r.writer_prefix)
+        throw RunFailure(fmt::format("two processes announce themselves as node '{}' (pids {} and {})", a.instance(),
+                                     nodes_[a.instance()].announcement.pid(), a.pid()));
+      nodes_[a.instance()] = NodeState{a, r.writer_prefix};
+      spdlog::info("coordinator: {} joined (version {}, {} stage(s))", describe(a.instance()), a.version(),
+                   a.stages().size());
+    }
+    for (const auto& gone : session_.take_departed())
+      for (const auto& [name, n] : nodes_)
+        if (n.prefix == gone)
+          throw RunFailure(fmt::format("{} left the run at step {} iteration {} (process ended or lease expired)",
+                                       describe(name), step_, iteration_));
+  }
+
+  void discover() {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(config_.discovery_timeout);
+    while (nodes_.size() < expected_.size()) {
+      poll_common();
+      if (nodes_.size() == expected_.size()) break;
+      if (Clock::now() > deadline) {
+        std::vector<std::string> missing;
+        for (const auto& e : expected_)
+          if (!nodes_.count(e)) missing.push_back(e);
+        throw RunFailure(fmt::format("no announcement within {} s from node(s): {}", config_.discovery_timeout,
+                                     fmt::join(missing, ", ")));
+      }
+      session_.wait(std::chrono::milliseconds(100));
+    }
+  }
+
+  void wait_for_matching() {
+    const auto n = static_cast<int>(expected_.size());
+    const auto deadline = Clock::now() + std::chrono::duration<double>(config_.discovery_timeout);
+    while (command_writer_.matched() < n || report_reader_.matched() < n) {
+      poll_common();
+      if (Clock::now() > deadline)
+        throw RunFailure(fmt::format("only {} of {} nodes subscribed to commands within {} s",
+                                     command_writer_.matched(), n, config_.discovery_timeout));
+      session_.wait(std::chrono::milliseconds(20));
+    }
+  }
+
+  void open_histories() {
+    monitors_csv_.open(output_dir_ + "/monitors.csv");
+    iterations_csv_.open(output_dir_ + "/iterations.csv");
+    timings_csv_.open(output_dir_ + "/timings.csv");
+    if (!monitors_csv_ || !iterations_csv_ || !timings_csv_)
+      throw RunFailure(fmt::format("cannot write the histories in {}", output_dir_));
+    iterations_csv_ << "step,iteration,field,absolute,relative\n";
+    timings_csv_ << "step,iterations,wall_time";
+    for (const auto& e : expected_) timings_csv_ << "," << e;
+    timings_csv_ << "\n";
+  }
+
+  // Sends one command and collects the report of every node for it.
+  std::map<std::string, contract::StepReport> round(contract::Action action, std::uint32_t step, std::uint32_t it,
+                                                    double time) {
+    contract::StepCommand cmd;
+    cmd.run_id(run_id_);
+    cmd.sequence_number(++sequence_);
+    cmd.action(action);
+    cmd.step(step);
+    cmd.iteration(it);
+    cmd.time(time);
+    cmd.dt(config_.dt);
+    command_writer_.write(cmd);
+    std::map<std::string, contract::StepReport> reports;
+    const auto deadline = Clock::now() + std::chrono::duration<double>(config_.step_timeout);
+    while (reports.size() < expected_.size()) {
+      poll_common();
+      for (auto& r : report_reader_.take_all()) {
+        const auto& rep = r.data;
+        if (rep.run_id() != run_id_ || !expected_.count(rep.instance())) continue;
+        if (rep.status() == contract::FAILED)
+          throw RunFailure(fmt::format("{} failed at step {} iteration {}: {}", describe(rep.instance()), rep.step(),
+                                       rep.iteration(), rep.message()));
+        if (rep.sequence_number() == sequence_) reports[rep.instance()] = rep;
+      }
+      if (reports.size() == expected_.size()) break;
+      if (Clock::now() > deadline) {
+        std::vector<std::string> late;
+        for (const auto& e : expected_)
+          if (!reports.count(e)) late.push_back(describe(e));
+        throw RunFailure(fmt::format("{} did not report step {} iteration {} within the {} s deadline "
+                                     "(run.step_timeout)",
+                                     fmt::join(late, ", "), step, it, config_.step_timeout));
+      }
+      session_.wait(std::chrono::milliseconds(200));
+    }
+    return reports;
+  }
+
+  bool converged(const std::map<std::string, contract::StepReport>& reports, int iteration_count) {
+    if (iteration_count < config_.convergence.min_iterations) return false;
+    for (const auto& field : config_.convergence.fields) {
+      double abs = -1.0, rel = -1.0;
+      for (const auto& [name, rep] : reports)
+        for (const auto& r : rep.residuals())
+          if (r.field() == field) {
+            abs = std::max(abs, r.absolute());
+            rel = std::max(rel, r.relative());
+          }
+      if (abs < 0.0) return false;  // not measured in this iteration
+      if (config_.convergence.absolute >= 0.0 && !(abs <= config_.convergence.absolute)) return false;
+      if (config_.convergence.relative >= 0.0 && !(rel <= config_.convergence.relative)) return false;
+    }
+    return true;
+  }
+
+  void record_iteration(std::uint32_t step, std::uint32_t k, const std::map<std::string, contract::StepReport>& reps) {
+    for (const auto& [name, rep] : reps)
+      for (const auto& r : rep.residuals())
+        iterations_csv_ << fmt::format("{},{},{},{:.17g},{:.17g}\n", step, k, r.field(), r.absolute(), r.relative());
+  }
+
+  void record_step(std::uint32_t step, double time, int iterations,
+                   const std::map<std::string, contract::StepReport>& reps, double wall) {
+    std::vector<std::pair<std::string, double>> values;
+    for (const auto& [name, rep] : reps)
+      for (const auto& m : rep.monitors()) values.emplace_back(name + "." + m.name(), m.value());
+    if (monitor_columns_.empty()) {
+      for (const auto& [n, v] : values) monitor_columns_.push_back(n);
+      monitors_csv_ << "step,time,iterations";
+      for (const auto& c : monitor_columns_) monitors_csv_ << "," << c;
+      monitors_csv_ << "\n";
+    }
+    monitors_csv_ << fmt::format("{},{:.17g},{}", step, time, iterations);
+    for (const auto& c : monitor_columns_) {
+      auto it = std::find_if(values.begin(), values.end(), [&](const auto& p) { return p.first == c; });
+      monitors_csv_ << (it == values.end() ? std::string(",") : fmt::format(",{:.17g}", it->second));
+    }
+    monitors_csv_ << "\n";
+    monitors_csv_.flush();
+    iterations_csv_.flush();
+    timings_csv_ << fmt::format("{},{},{:.6f}", step, iterations, wall);
+    for (const auto& e : expected_) timings_csv_ << fmt::format(",{:.6f}", reps.at(e).wall_time());
+    timings_csv_ << "\n";
+    timings_csv_.flush();
+
+    contract::Monitor m;
+    m.tag().run_id(run_id_);
+    m.tag().step(step);
+    m.tag().iteration(static_cast<uint32_t>(iterations - 1));
+    m.tag().time(time);
+    m.source("coordinator");
+    for (const auto& [n, v] : values) {
+      contract::MonitorValue mv;
+      mv.name(n);
+      mv.value(v);
+      m.values().push_back(mv);
+    }
+    contract::MonitorValue it;
+    it.name("coupling_iterations");
+    it.value(iterations);
+    m.values().push_back(it);
+    monitor_writer_.write(m);
+    last_values_ = std::move(values);
+  }
+
+  void progress(std::uint32_t step, double time, int iterations, double wall) {
+    const double elapsed = seconds_since(start_);
+    const bool last = static_cast<long>(step) == config_.steps;
+    if (!last && step != 0 && seconds_since(last_progress_) < 2.0) return;
+    last_progress_ = Clock::now();
+    const double per_step = step > 0 ? elapsed / step : wall;
+    const double eta = per_step * static_cast<double>(config_.steps - static_cast<long>(step));
+    std::string shown;
+    for (const auto& name : config_.progress_monitors)
+      for (const auto& [n, v] : last_values_)
+        if (n == name) shown += fmt::format("  {}={:.6g}", n, v);
+    spdlog::info("step {}/{}  t={:.6g}  {:.3f} s/step  ETA {:.0f} s  iterations {}{}", step, config_.steps, time,
+                 per_step, eta, iterations, shown);
+  }
+
+  void drive() {
+    start_ = Clock::now();
+    last_progress_ = start_ - std::chrono::hours(1);
+    for (long n = 0; n <= config_.steps; ++n) {
+      const auto step_start = Clock::now();
+      step_ = static_cast<std::uint32_t>(n);
+      iteration_ = 0;
+      const double time = config_.t0 + static_cast<double>(n) * config_.dt;
+      auto reports = round(contract::ADVANCE, step_, 0, time);
+      int count = 1;
+      record_iteration(step_, 0, reports);
+      if (config_.scheme == "implicit" && n > 0) {
+        while (!converged(reports, count)) {
+          if (count >= config_.convergence.max_iterations) {
+            if (config_.convergence.fail_on_max)
+              throw RunFailure(fmt::format("step {} did not converge in {} coupling iterations", n, count));
+            spdlog::warn("coordinator: step {} not converged after {} coupling iterations; accepted", n, count);
+            break;
+          }
+          iteration_ = static_cast<std::uint32_t>(count);
+          reports = round(contract::ITERATE, step_, iteration_, time);
+          record_iteration(step_, iteration_, reports);
+          ++count;
+        }
+      }
+      total_iterations_ += count;
+      const double wall = seconds_since(step_start);
+      record_step(step_, time, count, reports, wall);
+      progress(step_, time, count, wall);
+    }
+  }
+
+  void stop_all() {
+    try {
+      contract::StepCommand cmd;
+      cmd.run_id(run_id_);
+      cmd.sequence_number(++sequence_);
+      cmd.action(contract::STOP);
+      cmd.step(step_);
+      cmd.iteration(iteration_);
+      command_writer_.write(cmd);
+      // Give the nodes a moment to take the STOP before this participant goes away.
+      std::set<std::string> stopped;
+      const auto deadline = Clock::now() + std::chrono::seconds(5);
+      while (stopped.size() < nodes_.size() && Clock::now() < deadline) {
+        for (auto& r : report_reader_.take_all())
+          if (r.data.sequence_number() == sequence_) stopped.insert(r.data.instance());
+        for (const auto& gone : session_.take_departed())
+          for (const auto& [name, n] : nodes_)
+            if (n.prefix == gone) stopped.insert(name);
+        session_.wait(std::chrono::milliseconds(50));
+      }
+    } catch (const std::exception& e) {
+      spdlog::warn("coordinator: while stopping the nodes: {}", e.what());
+    }
+    monitors_csv_.flush();
+    iterations_csv_.flush();
+    timings_csv_.flush();
+  }
+
+  RunConfig config_;
+  std::string run_id_;
+  std::string output_dir_;
+  Session session_;
+  Reader<contract::Participant> announce_reader_;
+  Reader<contract::StepReport> report_reader_;
+  Writer<contract::StepCommand> command_writer_;
+  Writer<contract::RunPlan> plan_writer_;
+  Writer<contract::Monitor> monitor_writer_;
+  std::set<std::string> expected_;
+  std::map<std::string, NodeState> nodes_;
+  std::uint64_t sequence_ = 0;
+  std::uint32_t step_ = 0, iteration_ = 0;
+  long total_iterations_ = 0;
+  Clock::time_point start_ = Clock::now(), last_progress_ = Clock::now();
+  std::ofstream monitors_csv_, iterations_csv_, timings_csv_;
+  std::vector<std::string> monitor_columns_;
+  std::vector<std::pair<std::string, double>> last_values_;
+};
+
+}  // namespace
+}  // namespace partita
+
+int main(int argc, char** argv) {
+  CLI::App app{"Partita lock-step coordinator"};
+  std::string case_file, run_id, output = ".";
+  partita::DdsOptions dds;
+  app.add_option("--case", case_file, "case file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--run-id", run_id, "run id shared by every process of the run")->required();
+  app.add_option("--output", output, "directory for monitors.csv, iterations.csv, timings.csv");
+  app.add_option("--dds-profile", dds.profile_file, "Fast DDS XML profile file");
+  app.add_option("--dds-profile-name", dds.profile_name, "participant profile name");
+  app.add_option("--domain", dds.domain, "DDS domain id (default: derived from the run id)");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, partita::on_signal);
+  std::signal(SIGTERM, partita::on_signal);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  dds.run_id = run_id;
+  try {
+    partita::RunConfig config = partita::read_run_config(case_file);
+    partita::Coordinator coordinator(std::move(config), run_id, output, dds);
+    return coordinator.run();
+  } catch (const partita::ConfigError& e) {
+    spdlog::error("coordinator: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("coordinator: {}", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,145 @@
+#include "partita/coupling/case_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+
+namespace partita {
+
+CaseNode CaseNode::load(const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(fmt::format("{}: cannot open case file", file));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", file, e.mark.line + 1,
+                                  e.mark.column + 1, e.msg));
+  }
+  if (!root.IsMap()) throw ConfigError(fmt::format("{}: the case file must be a YAML mapping", file));
+  return CaseNode(file, "", root);
+}
+
+std::string CaseNode::key_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void CaseNode::fail(const std::string& key, const std::string& problem) const {
+  const YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
+  const auto mark = n.Mark();
+  std::string where = file_;
+  if (mark.line >= 0) where += fmt::format(":{}", mark.line + 1);
+  throw ConfigError(fmt::format("{}: key '{}': {}", where, key_path(key), problem));
+}
+
+bool CaseNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+CaseNode CaseNode::child(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required)");
+  const YAML::Node n = node_[key];
+  if (!n.IsMap()) fail(key, "must be a mapping");
+  return CaseNode(file_, key_path(key), n);
+}
+
+CaseNode CaseNode::optional_child(const std::string& key) const {
+  if (!has(key)) return CaseNode(file_, key_path(key), YAML::Node(YAML::NodeType::Map));
+  return child(key);
+}
+
+YAML::Node CaseNode::scalar(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required)");
+  const YAML::Node n = node_[key];
+  if (!n.IsScalar()) fail(key, "must be a single value");
+  return n;
+}
+
+std::string CaseNode::get_string(const std::string& key) const {
+  return scalar(key).as<std::string>();
+}
+std::string CaseNode::get_string(const std::string& key, const std::string& fallback) const {
+  return has(key) ? get_string(key) : fallback;
+}
+
+double CaseNode::get_double(const std::string& key) const {
+  const std::string text = get_string(key);
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    fail(key, fmt::format("expected a number, got '{}'", text));
+  if (!std::isfinite(v)) fail(key, fmt::format("expected a finite number, got '{}'", text));
+  return v;
+}
+double CaseNode::get_double(const std::string& key, double fallback) const {
+  return has(key) ? get_double(key) : fallback;
+}
+
+long CaseNode::get_int(const std::string& key) const {
+  const std::string text = get_string(key);
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    fail(key, fmt::format("expected an integer, got '{}'", text));
+  return v;
+}
+long CaseNode::get_int(const std::string& key, long fallback) const {
+  return has(key) ? get_int(key) : fallback;
+}
+
+bool CaseNode::get_bool(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const std::string t = get_string(key);
+  if (t == "true" || t == "yes" || t == "on") return true;
+  if (t == "false" || t == "no" || t == "off") return false;
+  fail(key, fmt::format("expected true or false, got '{}'", t));
+}
+
+std::vector<std::string> CaseNode::get_string_list(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required)");
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) fail(key, "must be a list");
+  std::vector<std::string> out;
+  for (const auto& item : n) {
+    if (!item.IsScalar()) fail(key, "list entries must be single values");
+    out.push_back(item.as<std::string>());
+  }
+  return out;
+}
+
+std::vector<double> CaseNode::get_double_list(const std::string& key) const {
+  std::vector<double> out;
+  for (const auto& text : get_string_list(key)) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+      fail(key, fmt::format("expected a list of finite numbers, got entry '{}'", text));
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string CaseNode::get_choice(const std::string& key, const std::vector<std::string>& choices,
+                                 const std::string& fallback) const {
+  const std::string v = get_string(key, fallback);
+  if (std::find(choices.begin(), choices.end(), v) == choices.end())
+    fail(key, fmt::format("'{}' is not one of: {}", v, fmt::join(choices, ", ")));
+  return v;
+}
+
+std::vector<std::string> CaseNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+void CaseNode::reject_unknown_keys(const std::vector<std::string>& allowed) const {
+  for (const auto& k : keys())
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      fail(k, fmt::format("unknown key (allowed here: {})", fmt::join(allowed, ", ")));
+}
+
+}  // namespace partita

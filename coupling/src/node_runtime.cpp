@@ -1,0 +1,526 @@
+#include "partita/coupling/node_runtime.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <deque>
+#include <stdexcept>
+#include <tuple>
+
+#include "partita/coupling/acceleration.hpp"
+#include "partita/coupling/case_file.hpp"
+#include "partita/coupling/sample_check.hpp"
+
+namespace partita {
+
+bool FieldSet::has(const std::string& topic, const std::string& mesh_id) const {
+  return values_.count({topic, mesh_id}) != 0;
+}
+const std::vector<double>& FieldSet::get(const std::string& topic, const std::string& mesh_id) const {
+  auto it = values_.find({topic, mesh_id});
+  if (it == values_.end())
+    throw std::out_of_range(fmt::format("no input field {} on mesh '{}'", topic, mesh_id));
+  return it->second;
+}
+void FieldSet::set(const std::string& topic, const std::string& mesh_id, std::vector<double> values) {
+  values_[{topic, mesh_id}] = std::move(values);
+}
+
+namespace {
+
+std::atomic<bool> g_terminate{false};
+extern "C" void on_terminate_signal(int) { g_terminate.store(true); }
+
+using Clock = std::chrono::steady_clock;
+
+struct StopRequested {};
+struct NodeFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct InputBinding {
+  std::string topic, mesh_id, producer;
+  std::uint32_t count = 0, components = 0;
+  bool lagged = false;
+  Eigen::Index offset = 0;  // offset in the concatenated feedback vector (lagged only)
+  std::size_t size() const { return std::size_t{count} * components; }
+};
+
+struct Arrived {
+  std::vector<double> values;
+  double time = 0.0;
+};
+
+class Runtime {
+ public:
+  Runtime(CoupledSolver& solver, const NodeOptions& options)
+      : solver_(solver), options_(options), session_(options.dds, options.instance) {}
+
+  int run() {
+    participant_writer_ = session_.writer<contract::Participant>(topics::kParticipant, TopicKind::Static);
+    report_writer_ = session_.writer<contract::StepReport>(topics::kStepReport, TopicKind::Stream);
+    plan_reader_ = session_.reader<contract::RunPlan>(topics::kRunPlan, TopicKind::Static);
+    command_reader_ = session_.reader<contract::StepCommand>(topics::kStepCommand, TopicKind::Stream);
+    stages_ = solver_.stages();
+    for (const auto& stage : stages_) {
+      for (const auto& in : stage.inputs)
+        if (!field_readers_.count(in.topic))
+          field_readers_[in.topic] = session_.reader<contract::FieldSample>(in.topic, TopicKind::Stream);
+      for (const auto& out : stage.outputs)
+        if (!field_writers_.count(out.topic))
+          field_writers_[out.topic] = session_.writer<contract::FieldSample>(out.topic, TopicKind::Stream);
+    }
+    publish_static();
+    spdlog::info("{}: announced as role '{}' on DDS domain {} partition {}", options_.instance,
+                 solver_.role(), session_.domain(), session_.partition());
+    try {
+      wait_for_plan();
+      contract::StepCommand cmd;
+      for (;;) {
+        try {
+          wait_until([&] { return !commands_.empty(); });
+        } catch (const NodeFailure& e) {  // a bad sample or a lost coordinator while idle
+          fail(cmd, e.what());
+          return 1;
+        }
+        cmd = commands_.front();
+        commands_.pop_front();
+        if (cmd.action() == contract::STOP) {
+          report(cmd, contract::DONE, "stopped", 0.0);
+          spdlog::info("{}: stopped by the coordinator", options_.instance);
+          return 0;
+        }
+        try {
+          execute(cmd);
+        } catch (const NodeFailure& e) {
+          fail(cmd, e.what());
+          return 1;
+        } catch (const std::exception& e) {
+          fail(cmd, fmt::format("solver error at step {} iteration {}: {}", cmd.step(), cmd.iteration(), e.what()));
+          return 1;
+        }
+      }
+    } catch (const StopRequested&) {
+      spdlog::warn("{}: stopped by the coordinator before finishing the current command", options_.instance);
+      return 1;
+    } catch (const NodeFailure& e) {
+      spdlog::error("{}: {}", options_.instance, e.what());
+      return 2;
+    }
+  }
+
+ private:
+  void publish_static() {
+    for (auto mesh : solver_.surface_meshes()) {
+      mesh.run_id(options_.run_id);
+      mesh.owner(options_.instance);
+      if (!surface_mesh_writer_.raw())
+        surface_mesh_writer_ = session_.writer<contract::SurfaceMesh>(topics::kSurfaceMesh, TopicKind::Static);
+      surface_mesh_writer_.write(mesh);
+    }
+    for (auto mesh : solver_.structural_meshes()) {
+      mesh.run_id(options_.run_id);
+      mesh.owner(options_.instance);
+      if (!structural_mesh_writer_.raw())
+        structural_mesh_writer_ =
+            session_.writer<contract::StructuralMesh>(topics::kStructuralMesh, TopicKind::Static);
+      structural_mesh_writer_.write(mesh);
+    }
+    contract::Participant p;
+    p.run_id(options_.run_id);
+    p.role(solver_.role());
+    p.instance(options_.instance);
+    p.version(kSoftwareVersion);
+    p.contract(kContractVersion);
+    char host[256] = {0};
+    gethostname(host, sizeof(host) - 1);
+    p.host(host);
+    p.pid(static_cast<int32_t>(getpid()));
+    auto spec = [](const FieldSpecification& f) {
+      contract::FieldSpec s;
+      s.topic(f.topic);
+      s.mesh_id(f.mesh_id);
+      s.count(f.count);
+      s.components(f.components);
+      return s;
+    };
+    for (const auto& stage : stages_) {
+      p.stages().push_back(stage.name);
+      for (const auto& in : stage.inputs) {
+        p.inputs().push_back(spec(in));
+        p.stage_of_input().push_back(stage.name);
+      }
+      for (const auto& out : stage.outputs) {
+        p.outputs().push_back(spec(out));
+        p.stage_of_output().push_back(stage.name);
+      }
+    }
+    for (const auto& m : solver_.surface_meshes()) p.meshes().push_back(m.mesh_id());
+    for (const auto& m : solver_.structural_meshes()) p.meshes().push_back(m.mesh_id());
+    participant_writer_.write(p);
+  }
+
+  void wait_for_plan() {
+    const auto deadline = Clock::now() + options_.plan_timeout;
+    while (!have_plan_) {
+      pump();
+      if (have_plan_) break;
+      if (Clock::now() > deadline)
+        throw NodeFailure(fmt::format("no run plan from a coordinator of run '{}' within {} s", options_.run_id,
+                                      options_.plan_timeout.count() / 1000));
+      session_.wait(std::chrono::milliseconds(100));
+    }
+  }
+
+  void apply_plan(const contract::RunPlan& plan, const std::string& writer) {
+    if (have_plan_) return;
+    have_plan_ = true;
+    coordinator_prefix_ = writer;
+    implicit_ = plan.scheme() == "implicit";
+    predictor_order_ = plan.predictor() == "linear" ? 1 : plan.predictor() == "quadratic" ? 2 : 0;
+    AccelerationOptions a;
+    a.method = implicit_ ? plan.acceleration() : "none";
+    a.omega = plan.omega();
+    a.reuse = static_cast<int>(plan.reuse());
+    a.max_columns = static_cast<int>(plan.max_columns());
+    a.filter = plan.filter();
+    accelerator_ = make_accelerator(a);
+    Eigen::Index offset = 0;
+    for (const auto& b : plan.bindings()) {
+      if (b.consumer() != options_.instance) continue;
+      InputBinding in{b.topic(), b.mesh_id(), b.producer(), b.count(), b.components(), b.lagged(), 0};
+      if (in.lagged) {
+        in.offset = offset;
+        offset += static_cast<Eigen::Index>(in.size());
+      }
+      bindings_.push_back(in);
+    }
+    feedback_size_ = offset;
+    for (const auto& stage : stages_)
+      for (const auto& in : stage.inputs)
+        if (!find_binding(in.topic, in.mesh_id))
+          throw NodeFailure(fmt::format("the run plan has no producer for input {} mesh '{}'", in.topic, in.mesh_id));
+    spdlog::info("{}: run plan received (scheme {}, predictor {}, acceleration {})", options_.instance,
+                 plan.scheme(), plan.predictor(), a.method);
+  }
+
+  const InputBinding* find_binding(const std::string& topic, const std::string& mesh) const {
+    for (const auto& b : bindings_)
+      if (b.topic == topic && b.mesh_id == mesh) return &b;
+    return nullptr;
+  }
+
+  // Takes everything that has arrived; validates field samples as they come in.
+  void pump() {
+    if (g_terminate.load()) throw NodeFailure("terminated by signal");
+    for (auto& r : plan_reader_.take_all())
+      if (r.data.run_id() == options_.run_id) apply_plan(r.data, r.writer_prefix);
+    for (auto& r : command_reader_.take_all()) {
+      if (r.data.run_id() != options_.run_id) continue;
+      if (r.data.sequence_number() <= last_sequence_) continue;  // duplicate
+      last_sequence_ = r.data.sequence_number();
+      commands_.push_back(std::move(r.data));
+    }
+    for (auto& [topic, reader] : field_readers_)
+      for (const auto& r : reader.take_all()) receive(topic, r.data);
+    for (const auto& gone : session_.take_departed())
+      if (!coordinator_prefix_.empty() && gone == coordinator_prefix_)
+        throw NodeFailure("the coordinator left the run (lease expired or process ended)");
+  }
+
+  void receive(const std::string& topic, const contract::FieldSample& s);
+
+  template <class Pred>
+  void wait_until(Pred done) {
+    for (;;) {
+      pump();
+      if (!failure_.empty()) throw NodeFailure(failure_);
+      if (done()) return;
+      for (const auto& c : commands_)
+        if (c.action() == contract::STOP) throw StopRequested{};
+      session_.wait(std::chrono::milliseconds(200));
+    }
+  }
+
+  void execute(const contract::StepCommand& cmd);
+  void report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,
+              double wall, const std::vector<contract::Residual>& residuals = {});
+  void fail(const contract::StepCommand& cmd, const std::string& message) {
+    spdlog::error("{}: {}", options_.instance, message);
+    report(cmd, contract::FAILED, message, 0.0);
+    // Stay until the coordinator stops the run (or leaves), so the report gets through.
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    try {
+      failure_.clear();
+      while (Clock::now() < deadline) {
+        pump();
+        for (const auto& c : commands_)
+          if (c.action() == contract::STOP) return;
+        session_.wait(std::chrono::milliseconds(100));
+      }
+    } catch (const std::exception&) {
+    }
+  }
+
+  CoupledSolver& solver_;
+  NodeOptions options_;
+  Session session_;
+  Writer<contract::Participant> participant_writer_;
+  Writer<contract::SurfaceMesh> surface_mesh_writer_;
+  Writer<contract::StructuralMesh> structural_mesh_writer_;
+  Writer<contract::StepReport> report_writer_;
+  Reader<contract::RunPlan> plan_reader_;
+  Reader<contract::StepCommand> command_reader_;
+  std::map<std::string, Reader<contract::FieldSample>> field_readers_;
+  std::map<std::string, Writer<contract::FieldSample>> field_writers_;
+
+  std::vector<Stage> stages_;
+  std::vector<InputBinding> bindings_;
+  bool have_plan_ = false;
+  bool implicit_ = false;
+  int predictor_order_ = 0;
+  std::unique_ptr<Accelerator> accelerator_;
+  std::string coordinator_prefix_;
+  std::uint64_t last_sequence_ = 0;
+  std::deque<contract::StepCommand> commands_;
+  std::string failure_;
+
+  // Time level the node is at: samples older than this are stale.
+  std::uint32_t step_ = 0, iteration_ = 0;
+  bool started_ = false;
+  std::map<std::tuple<std::string, std::string, std::uint32_t, std::uint32_t>, Arrived> inbox_;
+
+  Eigen::Index feedback_size_ = 0;
+  Eigen::VectorXd feedback_used_;    // x~_k: the feedback value the solvers used
+  Eigen::VectorXd feedback_output_;  // y_k = H(x~_k), as received
+  std::deque<Eigen::VectorXd> feedback_history_;  // accepted y of past steps, newest first
+  std::map<std::pair<std::string, std::string>, std::vector<double>> previous_inputs_;
+  std::vector<std::uint8_t> checkpoint_;
+  Monitors monitors_;
+};
+
+
+void Runtime::receive(const std::string& topic, const contract::FieldSample& s) {
+  const InputBinding* b = find_binding(topic, s.mesh_id());
+  if (b == nullptr) return;  // a mesh of this topic that another node consumes
+  ExpectedSample e{options_.run_id, topic, b->mesh_id, b->producer, b->count, b->components,
+                   started_ ? step_ : 0u, started_ ? iteration_ : 0u};
+  if (auto problem = check_sample(s, e)) {
+    if (failure_.empty()) failure_ = *problem;
+    spdlog::error("{}: {}", options_.instance, *problem);
+    session_.wake();
+    return;
+  }
+  auto key = std::make_tuple(topic, s.mesh_id(), s.tag().step(), s.tag().iteration());
+  if (inbox_.count(key)) {
+    if (failure_.empty())
+      failure_ = fmt::format("rejected sample on {} mesh '{}' from '{}': a second sample for step {} iteration {}",
+                             topic, s.mesh_id(), s.producer(), s.tag().step(), s.tag().iteration());
+    return;
+  }
+  inbox_[key] = Arrived{s.values(), s.tag().time()};
+}
+
+// Takes the sample of `b` for (step, iteration) out of the inbox, waiting for it.
+static std::vector<double> take_input(std::map<std::tuple<std::string, std::string, std::uint32_t, std::uint32_t>,
+                                               Arrived>& inbox,
+                                      const InputBinding& b, const contract::StepCommand& cmd) {
+  auto it = inbox.find(std::make_tuple(b.topic, b.mesh_id, cmd.step(), cmd.iteration()));
+  if (it->second.time != cmd.time())
+    throw NodeFailure(fmt::format("rejected sample on {} mesh '{}' from '{}' at step {}: time {:.17g}, the step's "
+                                  "time is {:.17g}",
+                                  b.topic, b.mesh_id, b.producer, cmd.step(), it->second.time, cmd.time()));
+  std::vector<double> v = std::move(it->second.values);
+  inbox.erase(it);
+  return v;
+}
+
+void Runtime::execute(const contract::StepCommand& cmd) {
+  const auto t0 = Clock::now();
+  const bool advance = cmd.action() == contract::ADVANCE;
+  if (cmd.action() != contract::ADVANCE && cmd.action() != contract::ITERATE)
+    throw NodeFailure(fmt::format("command {} at step {} is not supported by this node", static_cast<int>(cmd.action()),
+                                  cmd.step()));
+  if (advance) {
+    if (started_ && cmd.step() != step_ + 1)
+      throw NodeFailure(fmt::format("ADVANCE to step {} after step {}", cmd.step(), step_));
+    if (started_) {
+      if (feedback_size_ > 0) {
+        feedback_history_.push_front(feedback_output_);
+        while (feedback_history_.size() > 3) feedback_history_.pop_back();
+      }
+      accelerator_->end_step();
+    }
+    if (implicit_) checkpoint_ = solver_.save_state();
+    if (feedback_size_ > 0 && !feedback_history_.empty())
+      feedback_used_ = extrapolate(feedback_history_, predictor_order_);
+    previous_inputs_.clear();
+  } else {
+    if (!started_ || cmd.step() != step_ || cmd.iteration() != iteration_ + 1)
+      throw NodeFailure(fmt::format("ITERATE step {} iteration {} does not follow step {} iteration {}", cmd.step(),
+                                    cmd.iteration(), step_, iteration_));
+    solver_.restore_state(checkpoint_);
+    if (feedback_size_ > 0) feedback_used_ = accelerator_->next(feedback_used_, feedback_output_);
+  }
+  started_ = true;
+  step_ = cmd.step();
+  iteration_ = cmd.iteration();
+  // Samples that arrived early for this time level were checked against the previous
+  // one; anything older than this level left in the inbox is now stale.
+  for (auto it = inbox_.begin(); it != inbox_.end();) {
+    const auto [topic, mesh, s, k] = it->first;
+    if (s < step_ || (s == step_ && k < iteration_)) {
+      throw NodeFailure(fmt::format("rejected sample on {} mesh '{}' tagged step {} iteration {}: stale, never used",
+                                    topic, mesh, s, k));
+    }
+    ++it;
+  }
+
+  const StepInfo info{cmd.step(), cmd.iteration(), cmd.time(), cmd.dt()};
+  monitors_.clear();
+  std::vector<contract::Residual> residuals;
+  auto residual = [&](const std::string& name, const Eigen::VectorXd& diff, double norm) {
+    contract::Residual r;
+    r.field(name);
+    r.absolute(diff.norm());
+    r.relative(norm > 0.0 ? diff.norm() / norm : (diff.norm() == 0.0 ? 0.0 : INFINITY));
+    residuals.push_back(r);
+  };
+  auto field_name = [](const std::string& topic, const std::string& mesh) {
+    const std::string t = topic.rfind("partita/", 0) == 0 ? topic.substr(8) : topic;
+    return t + "/" + mesh;
+  };
+
+  for (const auto& stage : stages_) {
+    FieldSet inputs;
+    for (const auto& in : stage.inputs) {
+      const InputBinding& b = *find_binding(in.topic, in.mesh_id);
+      if (b.lagged) {
+        if (step_ == 0) continue;  // undeformed reference at the initial state
+        inputs.set(b.topic, b.mesh_id,
+                   std::vector<double>(feedback_used_.data() + b.offset,
+                                       feedback_used_.data() + b.offset + static_cast<Eigen::Index>(b.size())));
+        continue;
+      }
+      wait_until([&] { return inbox_.count(std::make_tuple(b.topic, b.mesh_id, step_, iteration_)) != 0; });
+      std::vector<double> v = take_input(inbox_, b, cmd);
+      auto& previous = previous_inputs_[{b.topic, b.mesh_id}];
+      if (!advance) {
+        const Eigen::Map<const Eigen::VectorXd> now(v.data(), static_cast<Eigen::Index>(v.size()));
+        const Eigen::Map<const Eigen::VectorXd> before(previous.data(), static_cast<Eigen::Index>(previous.size()));
+        residual(field_name(b.topic, b.mesh_id), now - before, now.norm());
+      }
+      previous = v;
+      inputs.set(b.topic, b.mesh_id, std::move(v));
+    }
+    FieldSet outputs;
+    solver_.compute(stage.name, info, inputs, outputs, monitors_);
+    for (const auto& out : stage.outputs) {
+      if (!outputs.has(out.topic, out.mesh_id))
+        throw NodeFailure(fmt::format("solver stage '{}' produced no {} for mesh '{}'", stage.name, out.topic,
+                                      out.mesh_id));
+      const auto& values = outputs.get(out.topic, out.mesh_id);
+      if (values.size() != std::size_t{out.count} * out.components)
+        throw NodeFailure(fmt::format("solver stage '{}' produced {} values of {} mesh '{}', announced {}", stage.name,
+                                      values.size(), out.topic, out.mesh_id, std::size_t{out.count} * out.components));
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (!std::isfinite(values[i]))
+          throw NodeFailure(fmt::format("solver stage '{}' produced a non-finite value in {} mesh '{}' at point {}",
+                                        stage.name, out.topic, out.mesh_id, i / out.components));
+      contract::FieldSample sample;
+      sample.tag().run_id(options_.run_id);
+      sample.tag().step(cmd.step());
+      sample.tag().iteration(cmd.iteration());
+      sample.tag().time(cmd.time());
+      sample.producer(options_.instance);
+      sample.mesh_id(out.mesh_id);
+      sample.components(out.components);
+      sample.values(values);
+      field_writers_.at(out.topic).write(sample);
+    }
+  }
+
+  // The feedback produced in this iteration ends it: y_k = H(x~_k), residual y_k - x~_k.
+  if (feedback_size_ > 0) {
+    feedback_output_.resize(feedback_size_);
+    for (const auto& b : bindings_) {
+      if (!b.lagged) continue;
+      wait_until([&] { return inbox_.count(std::make_tuple(b.topic, b.mesh_id, step_, iteration_)) != 0; });
+      const std::vector<double> v = take_input(inbox_, b, cmd);
+      const Eigen::Map<const Eigen::VectorXd> y(v.data(), static_cast<Eigen::Index>(v.size()));
+      feedback_output_.segment(b.offset, y.size()) = y;
+      if (step_ > 0) residual(field_name(b.topic, b.mesh_id), y - feedback_used_.segment(b.offset, y.size()), y.norm());
+    }
+    if (step_ == 0) feedback_used_ = feedback_output_;
+  }
+  report(cmd, contract::DONE, "", std::chrono::duration<double>(Clock::now() - t0).count(), residuals);
+}
+
+void Runtime::report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,
+                     double wall, const std::vector<contract::Residual>& residuals) {
+  contract::StepReport r;
+  r.run_id(options_.run_id);
+  r.sequence_number(cmd.sequence_number());
+  r.instance(options_.instance);
+  r.status(status);
+  r.step(cmd.step());
+  r.iteration(cmd.iteration());
+  r.message(message);
+  r.residuals(residuals);
+  for (const auto& [name, value] : monitors_.values()) {
+    contract::MonitorValue m;
+    m.name(name);
+    m.value(value);
+    r.monitors().push_back(m);
+  }
+  r.wall_time(wall);
+  report_writer_.write(r);
+}
+
+}  // namespace
+
+NodeOptions parse_node_command_line(int argc, char** argv, const std::string& description) {
+  NodeOptions o;
+  CLI::App app{description};
+  long plan_timeout_s = 60;
+  app.add_option("--case", o.case_file, "case file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--instance", o.instance, "this node's name in the case file's 'nodes' section")->required();
+  app.add_option("--run-id", o.run_id, "run id shared by every process of the run")->required();
+  app.add_option("--output", o.output_dir, "output directory");
+  app.add_option("--dds-profile", o.dds.profile_file, "Fast DDS XML profile file");
+  app.add_option("--dds-profile-name", o.dds.profile_name, "participant profile name");
+  app.add_option("--domain", o.dds.domain, "DDS domain id (default: derived from the run id)");
+  app.add_option("--plan-timeout", plan_timeout_s, "seconds to wait for the coordinator's run plan");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::exit(app.exit(e));
+  }
+  o.plan_timeout = std::chrono::milliseconds(plan_timeout_s * 1000);
+  o.dds.run_id = o.run_id;
+  return o;
+}
+
+CaseNode node_section(const NodeOptions& options) {
+  return CaseNode::load(options.case_file).child("nodes").child(options.instance);
+}
+
+int run_node(CoupledSolver& solver, const NodeOptions& options) {
+  std::signal(SIGTERM, on_terminate_signal);
+  std::signal(SIGINT, on_terminate_signal);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  try {
+    Runtime runtime(solver, options);
+    return runtime.run();
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", options.instance, e.what());
+    return 2;
+  }
+}
+
+}  // namespace partita

@@ -1,0 +1,8 @@
+add_library(partita_oscillator STATIC oscillator.cpp)
+target_include_directories(partita_oscillator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(partita_oscillator PUBLIC partita_coupling)
+target_compile_options(partita_oscillator PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(oscillator_node oscillator_node.cpp)
+target_link_libraries(oscillator_node PRIVATE partita_oscillator)
+target_compile_options(oscillator_node PRIVATE ${PARTITA_WARNINGS})
