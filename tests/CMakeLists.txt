@@ -1,1 +1,14 @@
+add_executable(inject_sample tools/inject_sample.cpp)
+target_link_libraries(inject_sample PRIVATE partita_coupling)
+target_compile_options(inject_sample PRIVATE ${PARTITA_WARNINGS})
 
+# Debian's interpreter, which has python3-numpy and python3-yaml (not a pyenv one on PATH).
+set(Python3_EXECUTABLE /usr/bin/python3)
+# Multi-process tests over DDS; each launches real processes through scripts/partita.
+function(partita_python_test name label)
+  add_test(NAME ${name}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${name}.py)
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 600
+    ENVIRONMENT "PARTITA_BIN=${CMAKE_BINARY_DIR}/bin;PYTHONDONTWRITEBYTECODE=1")
+endfunction()
+partita_python_test(test_oscillator_coupling verification)
