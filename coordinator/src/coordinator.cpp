@@ -115,9 +115,11 @@ class Coordinator {
     }
     for (const auto& gone : session_.take_departed())
       for (const auto& [name, n] : nodes_)
-        if (n.prefix == gone)
+        if (n.prefix == gone) {
+          departed_.insert(name);
           throw RunFailure(fmt::format("{} left the run at step {} iteration {} (process ended or lease expired)",
                                        describe(name), step_, iteration_));
+        }
   }
 
   void discover() {
@@ -322,7 +324,7 @@ class Coordinator {
       cmd.iteration(iteration_);
       command_writer_.write(cmd);
       // Give the nodes a moment to take the STOP before this participant goes away.
-      std::set<std::string> stopped;
+      std::set<std::string> stopped = departed_;
       const auto deadline = Clock::now() + std::chrono::seconds(5);
       while (stopped.size() < nodes_.size() && Clock::now() < deadline) {
         for (auto& r : report_reader_.take_all())
@@ -351,6 +353,7 @@ class Coordinator {
   Writer<contract::Monitor> monitor_writer_;
   std::set<std::string> expected_;
   std::map<std::string, NodeState> nodes_;
+  std::set<std::string> departed_;  // nodes whose participant is gone
   std::uint64_t sequence_ = 0;
   std::uint32_t step_ = 0, iteration_ = 0;
   long total_iterations_ = 0;
@@ -373,6 +376,8 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profile", dds.profile_file, "Fast DDS XML profile file");
   app.add_option("--dds-profile-name", dds.profile_name, "participant profile name");
   app.add_option("--domain", dds.domain, "DDS domain id (default: derived from the run id)");
+  bool check_only = false;
+  app.add_flag("--check", check_only, "validate the case file and exit");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, partita::on_signal);
   std::signal(SIGTERM, partita::on_signal);
@@ -380,6 +385,7 @@ int main(int argc, char** argv) {
   dds.run_id = run_id;
   try {
     partita::RunConfig config = partita::read_run_config(case_file);
+    if (check_only) return 0;
     partita::Coordinator coordinator(std::move(config), run_id, output, dds);
     return coordinator.run();
   } catch (const partita::ConfigError& e) {

@@ -496,6 +496,7 @@ NodeOptions parse_node_command_line(int argc, char** argv, const std::string& de
   app.add_option("--dds-profile-name", o.dds.profile_name, "participant profile name");
   app.add_option("--domain", o.dds.domain, "DDS domain id (default: derived from the run id)");
   app.add_option("--plan-timeout", plan_timeout_s, "seconds to wait for the coordinator's run plan");
+  app.add_flag("--check", o.check_only, "validate this node's case section and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -511,6 +512,7 @@ CaseNode node_section(const NodeOptions& options) {
 }
 
 int run_node(CoupledSolver& solver, const NodeOptions& options) {
+  if (options.check_only) return 0;
   std::signal(SIGTERM, on_terminate_signal);
   std::signal(SIGINT, on_terminate_signal);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

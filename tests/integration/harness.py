@@ -101,9 +101,22 @@ def run(case_path, output, *extra, ns=None, timeout=180):
                           timeout=timeout, stdin=subprocess.DEVNULL)
 
 
+class Started(subprocess.Popen):
+    """A launch in the background; its console output goes to a file, never a pipe that
+    nobody reads."""
+
+    def __init__(self, argv, console):
+        self.console = console
+        with open(console, "w") as f:
+            super().__init__(argv, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+
+    def text(self):
+        with open(self.console) as f:
+            return f.read()
+
+
 def start(case_path, output, *extra, ns=None):
-    return subprocess.Popen(launch_argv(case_path, output, *extra, ns=ns), stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+    return Started(launch_argv(case_path, output, *extra, ns=ns), output.rstrip("/") + ".console")
 
 
 def read_csv(path):
@@ -159,3 +172,33 @@ def exact_solution(case, times):
     q0, qd0 = phi.T @ M @ x0, phi.T @ M @ v0
     q = np.cos(np.outer(times, w)) * q0 + np.sin(np.outer(times, w)) * (qd0 / w)
     return q @ phi.T
+
+
+def wait_for_rows(output, count, proc, timeout=60):
+    """Waits until monitors.csv holds `count` steps; fails if the run ends first."""
+    import time
+    path = os.path.join(output, "monitors.csv")
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if proc.poll() is not None:
+            raise AssertionError(f"run ended early ({proc.returncode}): {proc.text()}")
+        if os.path.exists(path):
+            with open(path) as f:
+                if sum(1 for _ in f) > count:
+                    return
+        time.sleep(0.05)
+    raise AssertionError(f"{path} did not reach {count} rows")
+
+
+def processes(output):
+    import json
+    with open(os.path.join(output, "processes.json")) as f:
+        return json.load(f)
+
+
+def alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split()[2] != "Z"
+    except FileNotFoundError:
+        return False

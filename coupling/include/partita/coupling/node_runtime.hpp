@@ -79,14 +79,17 @@ struct NodeOptions {
   std::string output_dir = ".";
   DdsOptions dds;
   std::chrono::milliseconds plan_timeout{60000};  // waiting for the coordinator's plan
+  bool check_only = false;  // --check: validate the case section, start nothing
 };
 
 // Parses the command line shared by every node executable:
 //   --case FILE --instance NAME --run-id ID [--output DIR] [--dds-profile FILE]
-//   [--dds-profile-name NAME] [--domain N]
+//   [--dds-profile-name NAME] [--domain N] [--plan-timeout S] [--check]
+// Exit codes of every node: 0 done, 1 the run failed, 2 bad configuration or usage.
 NodeOptions parse_node_command_line(int argc, char** argv, const std::string& description);
 
 // Runs the node until STOP (returns 0) or failure (returns non-zero, reason logged).
+// With options.check_only it returns 0 at once: constructing the solver validated the case.
 int run_node(CoupledSolver& solver, const NodeOptions& options);
 
 // Case-file section of this node: nodes.<instance>.

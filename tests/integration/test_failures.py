@@ -1,0 +1,130 @@
+"""A node that dies, hangs, fails or sends malformed samples stops the run: the
+coordinator exits non-zero naming the node, and the histories up to the last completed
+step are on disk."""
+import os
+import signal
+import subprocess
+import time
+import unittest
+
+import numpy as np
+
+import harness as h
+
+LONG = {"time": {"dt": 0.001, "steps": 200000}}
+
+
+def finite_history(test, output):
+    rows = h.read_csv(os.path.join(output, "monitors.csv"))
+    test.assertGreater(len(rows), 0)
+    for r in rows:  # every row complete and finite: nothing malformed was used
+        for k, v in r.items():
+            test.assertTrue(np.isfinite(float(v)), f"{k}={v} in step {r['step']}")
+    steps = [int(r["step"]) for r in rows]
+    test.assertEqual(steps, list(range(len(rows))))
+    return rows
+
+
+class NodeFailures(unittest.TestCase):
+    def test_killed_node_stops_the_run_within_ten_seconds(self):
+        tmp = h.workdir("kill")
+        case = h.write_case(tmp, h.oscillator_case(**LONG))
+        out = os.path.join(tmp, "out")
+        with h.Netns() as ns:
+            proc = h.start(case, out, ns=ns)
+            h.wait_for_rows(out, 50, proc)
+            pids = h.processes(out)["pids"]
+            os.kill(pids["structure"], signal.SIGKILL)
+            killed = time.time()
+            proc.wait(timeout=30)
+            elapsed = time.time() - killed
+            text = proc.text()
+        print(f"killed node detected and run stopped in {elapsed:.2f} s")
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertLess(elapsed, 10.0)
+        coordinator = h.log(out, "coordinator")
+        self.assertIn("node 'structure'", coordinator)
+        self.assertIn("left the run", coordinator)
+        self.assertIn("structure", text)
+        finite_history(self, out)
+        for name, pid in pids.items():
+            self.assertFalse(h.alive(pid), f"{name} (pid {pid}) still running")
+
+    def test_hung_node_is_caught_by_the_deadline(self):
+        tmp = h.workdir("hang")
+        case = h.oscillator_case(run={"step_timeout": 2},
+                                 nodes={"structure": {**h.OSCILLATORS["nodes"]["structure"],
+                                                      "fault": "hang", "fault_step": 30}})
+        out = os.path.join(tmp, "out")
+        with h.Netns() as ns:
+            started = time.time()
+            result = h.run(h.write_case(tmp, case), out, ns=ns)
+            elapsed = time.time() - started
+        self.assertNotEqual(result.returncode, 0)
+        self.assertLess(elapsed, 20)
+        coordinator = h.log(out, "coordinator")
+        self.assertRegex(coordinator, r"node 'structure' .*did not report step 30 iteration 0 within the 2 s deadline")
+        rows = finite_history(self, out)
+        self.assertEqual(int(rows[-1]["step"]), 29)
+
+    def test_node_error_is_reported_with_its_reason(self):
+        tmp = h.workdir("error")
+        case = h.oscillator_case(nodes={"fluid": {**h.OSCILLATORS["nodes"]["fluid"],
+                                                  "fault": "error", "fault_step": 12}})
+        out = os.path.join(tmp, "out")
+        with h.Netns() as ns:
+            result = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(result.returncode, 1)
+        coordinator = h.log(out, "coordinator")
+        self.assertRegex(coordinator, r"node 'fluid' .*failed at step 12 iteration 0: .*fault injected")
+        rows = finite_history(self, out)
+        self.assertEqual(int(rows[-1]["step"]), 11)
+
+    def test_missing_node_is_named_after_the_discovery_timeout(self):
+        tmp = h.workdir("missing")
+        case = h.write_case(tmp, h.oscillator_case(run={"discovery_timeout": 3}))
+        out = os.path.join(tmp, "out")
+        with h.Netns() as ns:
+            result = h.run(case, out, "--only", "coordinator,fluid", ns=ns)
+        self.assertEqual(result.returncode, 1)
+        self.assertIn("no announcement within 3 s from node(s): structure", h.log(out, "coordinator"))
+
+
+class MalformedSamples(unittest.TestCase):
+    """A foreign writer injects one bad StructuralDisplacement sample; the fluid node
+    rejects it, reports it to the coordinator, and it never reaches the solver."""
+
+    def inject(self, name, values, step=None, expect=""):
+        tmp = h.workdir(f"inject-{name}")
+        case = h.write_case(tmp, h.oscillator_case(**LONG))
+        out = os.path.join(tmp, "out")
+        run_id = f"inject-{name}-{os.getpid()}"
+        with h.Netns() as ns:
+            proc = h.start(case, out, "--run-id", run_id, ns=ns)
+            h.wait_for_rows(out, 40, proc)
+            tag_step = step if step is not None else 10**6
+            inj = subprocess.run(ns.prefix + [os.path.join(h.BIN, "inject_sample"), "--run-id", run_id,
+                                              "--topic", "partita/StructuralDisplacement", "--mesh", "interface",
+                                              "--producer", "structure", "--step", str(tag_step),
+                                              "--values", values], capture_output=True, text=True, timeout=60)
+            proc.wait(timeout=30)
+        self.assertEqual(inj.returncode, 0, inj.stdout + inj.stderr)
+        self.assertEqual(proc.returncode, 1)
+        coordinator = h.log(out, "coordinator")
+        self.assertRegex(coordinator, r"node 'fluid' .*failed at step \d+ iteration \d+: rejected sample on "
+                                      r"partita/StructuralDisplacement mesh 'interface' from 'structure'")
+        self.assertIn(expect, coordinator)
+        finite_history(self, out)
+
+    def test_nan_is_rejected(self):
+        self.inject("nan", "0,0,nan,0,0,0", expect="value 2 (point 0, component 2) is NaN")
+
+    def test_wrong_size_is_rejected(self):
+        self.inject("size", "0,0,1,0,0", expect="5 values, expected 6 (1 points x 6 components)")
+
+    def test_stale_step_is_rejected(self):
+        self.inject("stale", "0,0,1,0,0,0", step=3, expect="stale, the consumer is at step")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
