@@ -1,0 +1,218 @@
+// Sample validation, case-file errors and run-plan construction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "partita/coordinator/run_config.hpp"
+#include "partita/coupling/case_file.hpp"
+#include "partita/coupling/sample_check.hpp"
+
+namespace partita {
+namespace {
+
+contract::FieldSample good_sample() {
+  contract::FieldSample s;
+  s.tag().run_id("r1");
+  s.tag().step(5);
+  s.tag().iteration(2);
+  s.tag().time(0.05);
+  s.producer("structure");
+  s.mesh_id("beam");
+  s.components(6);
+  s.values(std::vector<double>(12, 0.5));
+  return s;
+}
+const ExpectedSample kExpected{"r1", "partita/StructuralDisplacement", "beam", "structure", 2, 6, 5, 2};
+
+TEST(SampleCheck, AcceptsAWellFormedSampleOfTheCurrentOrNextTimeLevel) {
+  EXPECT_FALSE(check_sample(good_sample(), kExpected));
+  auto next = good_sample();
+  next.tag().step(6);
+  next.tag().iteration(0);
+  EXPECT_FALSE(check_sample(next, kExpected));
+}
+
+TEST(SampleCheck, NamesTheProblemTopicMeshAndProducer) {
+  auto expect_problem = [](contract::FieldSample s, const std::string& text) {
+    auto problem = check_sample(s, kExpected);
+    ASSERT_TRUE(problem) << text;
+    EXPECT_NE(problem->find(text), std::string::npos) << *problem;
+    EXPECT_NE(problem->find("partita/StructuralDisplacement mesh 'beam'"), std::string::npos) << *problem;
+  };
+  auto s = good_sample();
+  s.values().pop_back();
+  expect_problem(s, "11 values, expected 12 (2 points x 6 components)");
+  s = good_sample();
+  s.values()[7] = std::nan("");
+  expect_problem(s, "value 7 (point 1, component 1) is NaN");
+  s = good_sample();
+  s.values()[0] = INFINITY;
+  expect_problem(s, "is infinite");
+  s = good_sample();
+  s.tag().iteration(1);
+  expect_problem(s, "stale, the consumer is at step 5 iteration 2");
+  s = good_sample();
+  s.tag().step(4);
+  s.tag().iteration(9);
+  expect_problem(s, "stale");
+  s = good_sample();
+  s.tag().step(9);
+  expect_problem(s, "from the future");
+  s = good_sample();
+  s.producer("intruder");
+  expect_problem(s, "names 'structure' as its producer");
+  s = good_sample();
+  s.tag().run_id("other");
+  expect_problem(s, "run id 'other'");
+  s = good_sample();
+  s.components(3);
+  expect_problem(s, "3 components per point, expected 6");
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(CaseFile, ErrorsNameTheFileLineAndKey) {
+  const std::string file = write_file("partita_case_errors.yaml",
+                                      "time:\n  dt: fast\n  steps: 10\nnodes:\n  a: {executable: x}\n");
+  const CaseNode root = CaseNode::load(file);
+  try {
+    root.child("time").get_double("dt");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), file + ":2: key 'time.dt': expected a number, got 'fast'");
+  }
+  EXPECT_THROW(root.child("coupling"), ConfigError);
+  try {
+    root.child("time").reject_unknown_keys({"dt"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'time.steps': unknown key (allowed here: dt)"), std::string::npos);
+  }
+  EXPECT_THROW(CaseNode::load("/nonexistent/case.yaml"), ConfigError);
+  const std::string broken = write_file("partita_case_broken.yaml", "time: [1, 2\n");
+  try {
+    CaseNode::load(broken);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
+  }
+}
+
+contract::Participant participant(const std::string& name, const std::string& stage,
+                                  std::vector<contract::FieldSpec> inputs, std::vector<contract::FieldSpec> outputs) {
+  contract::Participant p;
+  p.instance(name);
+  p.role(name);
+  p.stages({stage});
+  p.inputs(inputs);
+  p.stage_of_input(std::vector<std::string>(inputs.size(), stage));
+  p.outputs(outputs);
+  p.stage_of_output(std::vector<std::string>(outputs.size(), stage));
+  return p;
+}
+contract::FieldSpec spec(const std::string& topic, std::uint32_t count) {
+  contract::FieldSpec s;
+  s.topic(topic);
+  s.mesh_id("beam");
+  s.count(count);
+  s.components(6);
+  return s;
+}
+
+TEST(RunPlan, FeedbackEdgesFollowTheOrder) {
+  RunConfig c;
+  c.case_file = "case.yaml";
+  auto fluid = participant("fluid", "flow", {spec("D", 3)}, {spec("L", 3)});
+  auto structure = participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)});
+  c.order = {"fluid", "structure"};
+  auto plan = build_plan(c, "r", {fluid, structure});
+  ASSERT_EQ(plan.bindings().size(), 2u);
+  for (const auto& b : plan.bindings()) EXPECT_EQ(b.lagged(), b.consumer() == "fluid") << b.consumer();
+  c.order = {"structure", "fluid"};
+  plan = build_plan(c, "r", {fluid, structure});
+  for (const auto& b : plan.bindings()) EXPECT_EQ(b.lagged(), b.consumer() == "structure") << b.consumer();
+}
+
+TEST(RunPlan, RejectsAnnouncementsThatDoNotFit) {
+  RunConfig c;
+  c.case_file = "case.yaml";
+  c.order = {"fluid", "structure"};
+  auto fluid = participant("fluid", "flow", {spec("D", 3)}, {spec("L", 3)});
+  auto expect_error = [&](std::vector<contract::Participant> ps, const std::string& text) {
+    try {
+      build_plan(c, "r", ps);
+      FAIL() << text;
+    } catch (const PlanError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 4)})},
+               "D on mesh 'beam': 'structure' writes 4 points x 6 components, 'fluid' reads 3 x 6");
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {})},
+               "node 'fluid' reads D on mesh 'beam', but no node writes it");
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3), spec("L", 3)})},
+               "L on mesh 'beam' is written by both");
+  c.order = {"fluid"};
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)})},
+               "stage 'dynamics' of node 'structure' is missing from coupling.order");
+  c.order = {"fluid.flow", "structure.solve"};
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)})},
+               "names stage 'solve' of node 'structure', which announces stages: dynamics");
+}
+
+TEST(RunConfig, ReadsTheSchemeAndRejectsBadValues) {
+  const std::string good = write_file("partita_run_good.yaml", R"(time: {dt: 0.01, steps: 5}
+coupling:
+  scheme: implicit
+  order: [a]
+  acceleration: {method: aitken, omega: 0.3}
+  convergence: {fields: [X/m], absolute: 1.0e-9}
+nodes:
+  a: {executable: x}
+)");
+  const RunConfig c = read_run_config(good);
+  EXPECT_EQ(c.scheme, "implicit");
+  EXPECT_EQ(c.acceleration.method, "aitken");
+  EXPECT_DOUBLE_EQ(c.acceleration.omega, 0.3);
+  EXPECT_DOUBLE_EQ(c.convergence.absolute, 1e-9);
+  EXPECT_LT(c.convergence.relative, 0.0);  // only the absolute limit was given
+  const std::string bad = write_file("partita_run_bad.yaml", R"(time: {dt: 0.01, steps: 5}
+coupling: {scheme: magic, order: [a]}
+nodes:
+  a: {executable: x}
+)");
+  try {
+    read_run_config(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'coupling.scheme': 'magic' is not one of: serial-explicit, implicit"),
+              std::string::npos)
+        << e.what();
+  }
+  const std::string unknown_node = write_file("partita_run_order.yaml", R"(time: {dt: 0.01, steps: 5}
+coupling: {order: [a, b]}
+nodes:
+  a: {executable: x}
+)");
+  EXPECT_THROW(read_run_config(unknown_node), ConfigError);
+}
+
+TEST(DomainForRun, StaysInTheUsableRangeAndSpreadsRunIds) {
+  std::set<int> seen;
+  for (int i = 0; i < 100; ++i) {
+    const int d = domain_for_run("run-" + std::to_string(i));
+    EXPECT_GE(d, 1);
+    EXPECT_LE(d, 200);
+    seen.insert(d);
+  }
+  EXPECT_GT(seen.size(), 60u);
+}
+
+}  // namespace
+}  // namespace partita
