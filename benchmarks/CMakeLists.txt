@@ -1,1 +1,3 @@
-
+add_executable(bench_transport bench_transport.cpp)
+target_link_libraries(bench_transport PRIVATE partita_coupling benchmark::benchmark)
+target_compile_options(bench_transport PRIVATE ${PARTITA_WARNINGS})

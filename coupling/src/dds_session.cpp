@@ -75,6 +75,8 @@ fdds::DataWriterQos Session::writer_qos(TopicKind kind) const {
   // Reliable writers of large fields must not give up: block up to a minute.
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(60, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  // A lost fragment of a large field is recovered after one heartbeat: keep it short.
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50000000);
   return q;
 }
 
