@@ -164,7 +164,7 @@ class Coordinator {
 
   // Sends one command and collects the report of every node for it.
   std::map<std::string, contract::StepReport> round(contract::Action action, std::uint32_t step, std::uint32_t it,
-                                                    double time) {
+                                                    double time, const std::string& argument = "") {
     contract::StepCommand cmd;
     cmd.run_id(run_id_);
     cmd.sequence_number(++sequence_);
@@ -173,6 +173,7 @@ class Coordinator {
     cmd.iteration(it);
     cmd.time(time);
     cmd.dt(config_.dt);
+    cmd.argument(argument);
     command_writer_.write(cmd);
     std::map<std::string, contract::StepReport> reports;
     const auto deadline = Clock::now() + std::chrono::duration<double>(config_.step_timeout);
@@ -282,10 +283,37 @@ class Coordinator {
                  per_step, eta, iterations, shown);
   }
 
+  // Restart files of step n: every node's state plus coordinator.state, in one folder.
+  void checkpoint(std::uint32_t step, std::uint32_t last_iteration, double time) {
+    const std::string dir = fmt::format("{}/restart/step-{:06d}", output_dir_, step);
+    round(contract::CHECKPOINT, step, last_iteration, time, dir);
+    std::ofstream(dir + "/coordinator.state") << fmt::format("partita-coordinator-state-1\nstep {}\n", step);
+    spdlog::info("coordinator: restart files of step {} in {}", step, dir);
+  }
+
+  long restore(const std::string& dir) {
+    std::ifstream in(dir + "/coordinator.state");
+    std::string magic, key;
+    long step = -1;
+    if (!(in >> magic >> key >> step) || magic != "partita-coordinator-state-1" || key != "step" || step < 0)
+      throw RunFailure(fmt::format("{}/coordinator.state is missing or not a Partita restart file", dir));
+    if (step >= config_.steps)
+      throw RunFailure(fmt::format("restart step {} is not before the case's last step {}", step, config_.steps));
+    step_ = static_cast<std::uint32_t>(step);
+    round(contract::RESTORE, step_, 0, config_.t0 + static_cast<double>(step) * config_.dt, dir);
+    spdlog::info("coordinator: restarted every node from step {} ({})", step, dir);
+    return step + 1;
+  }
+
+ public:
+  std::string restart_from;
+
+ private:
   void drive() {
     start_ = Clock::now();
     last_progress_ = start_ - std::chrono::hours(1);
-    for (long n = 0; n <= config_.steps; ++n) {
+    const long first = restart_from.empty() ? 0 : restore(restart_from);
+    for (long n = first; n <= config_.steps; ++n) {
       const auto step_start = Clock::now();
       step_ = static_cast<std::uint32_t>(n);
       iteration_ = 0;
@@ -311,6 +339,8 @@ class Coordinator {
       const double wall = seconds_since(step_start);
       record_step(step_, time, count, reports, wall);
       progress(step_, time, count, wall);
+      if (config_.checkpoint_every > 0 && n > 0 && n % config_.checkpoint_every == 0 && n < config_.steps)
+        checkpoint(step_, iteration_, time);
     }
   }
 
@@ -377,6 +407,8 @@ int main(int argc, char** argv) {
   app.add_option("--dds-profile-name", dds.profile_name, "participant profile name");
   app.add_option("--domain", dds.domain, "DDS domain id (default: derived from the run id)");
   bool check_only = false;
+  std::string restart;
+  app.add_option("--restart", restart, "restart folder (output/restart/step-N) to continue a run from");
   app.add_flag("--check", check_only, "validate the case file and exit");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, partita::on_signal);
@@ -387,6 +419,7 @@ int main(int argc, char** argv) {
     partita::RunConfig config = partita::read_run_config(case_file);
     if (check_only) return 0;
     partita::Coordinator coordinator(std::move(config), run_id, output, dds);
+    coordinator.restart_from = restart;
     return coordinator.run();
   } catch (const partita::ConfigError& e) {
     spdlog::error("coordinator: {}", e.what());

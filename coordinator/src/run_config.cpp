@@ -23,12 +23,14 @@ RunConfig read_run_config(const std::string& case_file) {
   c.t0 = time.get_double("t0", 0.0);
 
   const CaseNode run = root.optional_child("run");
-  run.reject_unknown_keys({"discovery_timeout", "step_timeout", "progress", "id"});
+  run.reject_unknown_keys({"discovery_timeout", "step_timeout", "progress", "checkpoint_every"});
   c.discovery_timeout = run.get_double("discovery_timeout", c.discovery_timeout);
   c.step_timeout = run.get_double("step_timeout", c.step_timeout);
   if (c.discovery_timeout <= 0.0) run.fail("discovery_timeout", "must be positive");
   if (c.step_timeout <= 0.0) run.fail("step_timeout", "must be positive");
   if (run.has("progress")) c.progress_monitors = run.get_string_list("progress");
+  c.checkpoint_every = run.get_int("checkpoint_every", 0);
+  if (c.checkpoint_every < 0) run.fail("checkpoint_every", "must not be negative");
 
   const CaseNode nodes = root.child("nodes");
   for (const auto& name : nodes.keys()) {

@@ -11,6 +11,8 @@ class NoAcceleration final : public Accelerator {
  public:
   Eigen::VectorXd next(const Eigen::VectorXd&, const Eigen::VectorXd& y) override { return y; }
   void end_step() override {}
+  void save(StateWriter&) const override {}
+  void load(StateReader&) override {}
 };
 
 class ConstantRelaxation final : public Accelerator {
@@ -20,6 +22,8 @@ class ConstantRelaxation final : public Accelerator {
     return x + omega_ * (y - x);
   }
   void end_step() override {}
+  void save(StateWriter&) const override {}
+  void load(StateReader&) override {}
 
  private:
   double omega_;
@@ -42,6 +46,16 @@ class AitkenRelaxation final : public Accelerator {
     return x + omega_ * r;
   }
   void end_step() override { have_previous_ = false; }
+  void save(StateWriter& out) const override {
+    out.f64(omega_);
+    out.u64(have_previous_);
+    out.vector(previous_r_);
+  }
+  void load(StateReader& in) override {
+    omega_ = in.f64();
+    have_previous_ = in.u64() != 0;
+    previous_r_ = in.vector();
+  }
 
  private:
   double omega0_;
@@ -115,6 +129,38 @@ class InterfaceQuasiNewton final : public Accelerator {
     }
     current_.clear();
     have_previous_ = false;
+  }
+
+  void save(StateWriter& out) const override {
+    auto put = [&out](const std::deque<Column>& cols) {
+      out.u64(cols.size());
+      for (const auto& c : cols) {
+        out.vector(c.dr);
+        out.vector(c.dw);
+      }
+    };
+    put(current_);
+    out.u64(past_.size());
+    for (const auto& step : past_) put(step);
+    out.u64(have_previous_);
+    out.vector(previous_r_);
+    out.vector(previous_y_);
+  }
+  void load(StateReader& in) override {
+    auto get = [&in]() {
+      std::deque<Column> cols(static_cast<std::size_t>(in.u64()));
+      for (auto& c : cols) {
+        c.dr = in.vector();
+        c.dw = in.vector();
+      }
+      return cols;
+    };
+    current_ = get();
+    past_.resize(static_cast<std::size_t>(in.u64()));
+    for (auto& step : past_) step = get();
+    have_previous_ = in.u64() != 0;
+    previous_r_ = in.vector();
+    previous_y_ = in.vector();
   }
 
  private:

@@ -9,12 +9,15 @@
 #include <cmath>
 #include <csignal>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "partita/coupling/acceleration.hpp"
 #include "partita/coupling/case_file.hpp"
 #include "partita/coupling/sample_check.hpp"
+#include "partita/coupling/state_io.hpp"
 
 namespace partita {
 
@@ -96,7 +99,12 @@ class Runtime {
           return 0;
         }
         try {
-          execute(cmd);
+          if (cmd.action() == contract::CHECKPOINT)
+            write_restart(cmd);
+          else if (cmd.action() == contract::RESTORE)
+            read_restart(cmd);
+          else
+            execute(cmd);
         } catch (const NodeFailure& e) {
           fail(cmd, e.what());
           return 1;
@@ -248,6 +256,11 @@ class Runtime {
   }
 
   void execute(const contract::StepCommand& cmd);
+  void write_restart(const contract::StepCommand& cmd);
+  void read_restart(const contract::StepCommand& cmd);
+  std::string restart_file(const contract::StepCommand& cmd) const {
+    return cmd.argument() + "/" + options_.instance + ".state";
+  }
   void report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,
               double wall, const std::vector<contract::Residual>& residuals = {});
   void fail(const contract::StepCommand& cmd, const std::string& message) {
@@ -459,6 +472,68 @@ void Runtime::execute(const contract::StepCommand& cmd) {
     if (step_ == 0) feedback_used_ = feedback_output_;
   }
   report(cmd, contract::DONE, "", std::chrono::duration<double>(Clock::now() - t0).count(), residuals);
+}
+
+// Restart file: the accepted state of step n, solver and coupling runtime alike.
+void Runtime::write_restart(const contract::StepCommand& cmd) {
+  if (!started_ || cmd.step() != step_)
+    throw NodeFailure(fmt::format("CHECKPOINT of step {} while the node is at step {}", cmd.step(), step_));
+  StateWriter w;
+  w.text("partita-node-state-1");
+  w.text(options_.instance);
+  w.u64(step_);
+  w.u64(iteration_);
+  w.vector(feedback_used_);
+  w.vector(feedback_output_);
+  w.u64(feedback_history_.size());
+  for (const auto& v : feedback_history_) w.vector(v);
+  StateWriter acc;
+  accelerator_->save(acc);
+  w.bytes(acc.data());
+  w.bytes(solver_.save_state());
+  std::filesystem::create_directories(cmd.argument());
+  const std::string file = restart_file(cmd), tmp = file + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(w.data().data()), static_cast<std::streamsize>(w.data().size()));
+    if (!out) throw NodeFailure(fmt::format("cannot write restart file {}", tmp));
+  }
+  std::filesystem::rename(tmp, file);
+  report(cmd, contract::DONE, file, 0.0);
+}
+
+void Runtime::read_restart(const contract::StepCommand& cmd) {
+  if (started_) throw NodeFailure("RESTORE is only allowed before the first step");
+  const std::string file = restart_file(cmd);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw NodeFailure(fmt::format("cannot open restart file {}", file));
+  const std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    StateReader r(data, file);
+    if (r.text() != "partita-node-state-1") throw NodeFailure(fmt::format("{} is not a Partita restart file", file));
+    if (const auto who = r.text(); who != options_.instance)
+      throw NodeFailure(fmt::format("{} belongs to node '{}', not '{}'", file, who, options_.instance));
+    const auto step = static_cast<std::uint32_t>(r.u64());
+    if (step != cmd.step())
+      throw NodeFailure(fmt::format("{} holds step {}, the coordinator restores step {}", file, step, cmd.step()));
+    iteration_ = static_cast<std::uint32_t>(r.u64());
+    feedback_used_ = r.vector();
+    feedback_output_ = r.vector();
+    feedback_history_.resize(static_cast<std::size_t>(r.u64()));
+    for (auto& v : feedback_history_) v = r.vector();
+    const std::vector<std::uint8_t> acc = r.bytes();
+    StateReader acc_reader(acc, file);
+    accelerator_->load(acc_reader);
+    solver_.restore_state(r.bytes());
+    if (feedback_output_.size() != feedback_size_)
+      throw NodeFailure(fmt::format("{}: feedback of {} values, this run plan has {}", file, feedback_output_.size(),
+                                    feedback_size_));
+  } catch (const std::runtime_error& e) {
+    throw NodeFailure(e.what());
+  }
+  step_ = cmd.step();
+  started_ = true;
+  report(cmd, contract::DONE, file, 0.0);
 }
 
 void Runtime::report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,

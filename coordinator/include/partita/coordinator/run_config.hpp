@@ -39,6 +39,7 @@ struct RunConfig {
   std::vector<std::string> progress_monitors;  // "instance.name" shown in the progress line
   double discovery_timeout = 60.0;         // seconds
   double step_timeout = 120.0;             // seconds per command
+  long checkpoint_every = 0;               // write restart files every this many steps (0: never)
 };
 
 RunConfig read_run_config(const std::string& case_file);

@@ -14,6 +14,8 @@
 #include <memory>
 #include <string>
 
+#include "partita/coupling/state_io.hpp"
+
 namespace partita {
 
 struct AccelerationOptions {
@@ -31,6 +33,9 @@ class Accelerator {
   virtual Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& y) = 0;
   // Called when the step is accepted; the next call to next() starts a new step.
   virtual void end_step() = 0;
+  // Everything the accelerator remembers (for restart files).
+  virtual void save(StateWriter& out) const = 0;
+  virtual void load(StateReader& in) = 0;
 };
 
 std::unique_ptr<Accelerator> make_accelerator(const AccelerationOptions& options);
