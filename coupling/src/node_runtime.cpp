@@ -234,8 +234,11 @@ class Runtime {
       last_sequence_ = r.data.sequence_number();
       commands_.push_back(std::move(r.data));
     }
-    for (auto& [topic, reader] : field_readers_)
-      for (const auto& r : reader.take_all()) receive(topic, r.data);
+    // Field samples wait in the DDS reader until the plan says whose they are: the plan
+    // and the first samples travel on different topics and may arrive in either order.
+    if (have_plan_)
+      for (auto& [topic, reader] : field_readers_)
+        for (const auto& r : reader.take_all()) receive(topic, r.data);
     for (const auto& gone : session_.take_departed())
       if (!coordinator_prefix_.empty() && gone == coordinator_prefix_)
         throw NodeFailure("the coordinator left the run (lease expired or process ended)");
