@@ -71,6 +71,10 @@ class Coordinator {
       spdlog::error("coordinator: run failed: {}", e.what());
       stop_all();
       return 1;
+    } catch (const std::exception& e) {  // DDS, file system: still stop every node
+      spdlog::error("coordinator: run failed at step {} iteration {}: {}", step_, iteration_, e.what());
+      stop_all();
+      return 1;
     }
   }
 
@@ -113,13 +117,13 @@ class Coordinator {
       spdlog::info("coordinator: {} joined (version {}, {} stage(s))", describe(a.instance()), a.version(),
                    a.stages().size());
     }
+    std::vector<std::string> left;
     for (const auto& gone : session_.take_departed())
       for (const auto& [name, n] : nodes_)
-        if (n.prefix == gone) {
-          departed_.insert(name);
-          throw RunFailure(fmt::format("{} left the run at step {} iteration {} (process ended or lease expired)",
-                                       describe(name), step_, iteration_));
-        }
+        if (n.prefix == gone && departed_.insert(name).second) left.push_back(describe(name));
+    if (!left.empty())
+      throw RunFailure(fmt::format("{} left the run at step {} iteration {} (process ended or lease expired)",
+                                   fmt::join(left, ", "), step_, iteration_));
   }
 
   void discover() {
@@ -271,9 +275,10 @@ class Coordinator {
   void progress(std::uint32_t step, double time, int iterations, double wall) {
     const double elapsed = seconds_since(start_);
     const bool last = static_cast<long>(step) == config_.steps;
-    if (!last && step != 0 && seconds_since(last_progress_) < 2.0) return;
+    if (!last && static_cast<long>(step) != first_step_ && seconds_since(last_progress_) < 2.0) return;
     last_progress_ = Clock::now();
-    const double per_step = step > 0 ? elapsed / step : wall;
+    const double done = static_cast<double>(step) - static_cast<double>(first_step_) + 1.0;
+    const double per_step = done > 1.0 ? elapsed / done : wall;
     const double eta = per_step * static_cast<double>(config_.steps - static_cast<long>(step));
     std::string shown;
     for (const auto& name : config_.progress_monitors)
@@ -287,7 +292,10 @@ class Coordinator {
   void checkpoint(std::uint32_t step, std::uint32_t last_iteration, double time) {
     const std::string dir = fmt::format("{}/restart/step-{:06d}", output_dir_, step);
     round(contract::CHECKPOINT, step, last_iteration, time, dir);
-    std::ofstream(dir + "/coordinator.state") << fmt::format("partita-coordinator-state-1\nstep {}\n", step);
+    std::filesystem::create_directories(dir);  // nodes on other machines write elsewhere
+    std::ofstream state(dir + "/coordinator.state");
+    state << fmt::format("partita-coordinator-state-1\nstep {}\n", step);
+    if (!state.flush()) throw RunFailure(fmt::format("cannot write {}/coordinator.state", dir));
     spdlog::info("coordinator: restart files of step {} in {}", step, dir);
   }
 
@@ -313,6 +321,7 @@ class Coordinator {
     start_ = Clock::now();
     last_progress_ = start_ - std::chrono::hours(1);
     const long first = restart_from.empty() ? 0 : restore(restart_from);
+    first_step_ = first;
     for (long n = first; n <= config_.steps; ++n) {
       const auto step_start = Clock::now();
       step_ = static_cast<std::uint32_t>(n);
@@ -387,6 +396,7 @@ class Coordinator {
   std::uint64_t sequence_ = 0;
   std::uint32_t step_ = 0, iteration_ = 0;
   long total_iterations_ = 0;
+  long first_step_ = 0;
   Clock::time_point start_ = Clock::now(), last_progress_ = Clock::now();
   std::ofstream monitors_csv_, iterations_csv_, timings_csv_;
   std::vector<std::string> monitor_columns_;
@@ -408,9 +418,14 @@ int main(int argc, char** argv) {
   app.add_option("--domain", dds.domain, "DDS domain id (default: derived from the run id)");
   bool check_only = false;
   std::string restart;
-  app.add_option("--restart", restart, "restart folder (output/restart/step-N) to continue a run from");
+  app.add_option("--restart", restart, "restart folder (<output>/restart/step-NNNNNN) to continue a run from");
   app.add_flag("--check", check_only, "validate the case file and exit");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
   std::signal(SIGINT, partita::on_signal);
   std::signal(SIGTERM, partita::on_signal);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");

@@ -83,7 +83,23 @@ RunConfig read_run_config(const std::string& case_file) {
 contract::RunPlan build_plan(const RunConfig& config, const std::string& run_id,
                              const std::vector<contract::Participant>& participants) {
   std::map<std::string, const contract::Participant*> by_instance;
-  for (const auto& p : participants) by_instance[p.instance()] = &p;
+  for (const auto& p : participants) {
+    by_instance[p.instance()] = &p;
+    if (p.stage_of_input().size() != p.inputs().size() || p.stage_of_output().size() != p.outputs().size())
+      throw PlanError(fmt::format("node '{}' announces {} inputs with {} stage names and {} outputs with {}",
+                                  p.instance(), p.inputs().size(), p.stage_of_input().size(), p.outputs().size(),
+                                  p.stage_of_output().size()));
+    auto known = [&](const std::string& s) {
+      return std::find(p.stages().begin(), p.stages().end(), s) != p.stages().end();
+    };
+    for (const auto& s : p.stage_of_input())
+      if (!known(s)) throw PlanError(fmt::format("node '{}' reads in stage '{}', which it does not announce", p.instance(), s));
+    for (const auto& s : p.stage_of_output())
+      if (!known(s)) throw PlanError(fmt::format("node '{}' writes in stage '{}', which it does not announce", p.instance(), s));
+  }
+  for (const auto& entry : config.order)
+    if (!by_instance.count(entry.substr(0, entry.find('.'))))
+      throw PlanError(fmt::format("{}: coupling.order names '{}', which did not announce itself", config.case_file, entry));
 
   // Position of every stage in the order; "instance" alone stands for all its stages.
   std::map<std::pair<std::string, std::string>, int> position;
@@ -157,6 +173,16 @@ contract::RunPlan build_plan(const RunConfig& config, const std::string& run_id,
       plan.bindings().push_back(b);
     }
   }
+  // Every convergence field must be measured by someone, or no step could converge.
+  std::set<std::string> measured;
+  for (const auto& b : plan.bindings()) {
+    const std::string t = b.topic().rfind("partita/", 0) == 0 ? b.topic().substr(8) : b.topic();
+    measured.insert(t + "/" + b.mesh_id());
+  }
+  for (const auto& f : config.convergence.fields)
+    if (!measured.count(f))
+      throw PlanError(fmt::format("{}: coupling.convergence.fields names '{}', which no node reads; fields of this run: {}",
+                                  config.case_file, f, fmt::join(measured, ", ")));
   // Stages of one node must run in the node's own order.
   for (const auto& p : participants)
     for (std::size_t i = 1; i < p.stages().size(); ++i)

@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -66,12 +67,12 @@ Session::~Session() {
   }
 }
 
-fdds::DataWriterQos Session::writer_qos(TopicKind kind) const {
+fdds::DataWriterQos Session::writer_qos(TopicKind kind, int meshes) const {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = kind == TopicKind::Static ? kStaticDepth : kStreamDepth;
+  q.history().depth = (kind == TopicKind::Static ? kStaticDepth : kStreamDepth) * std::max(1, meshes);
   // Reliable writers of large fields must not give up: block up to a minute.
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(60, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -80,12 +81,13 @@ fdds::DataWriterQos Session::writer_qos(TopicKind kind) const {
   return q;
 }
 
-fdds::DataReaderQos Session::reader_qos(TopicKind kind) const {
+fdds::DataReaderQos Session::reader_qos(TopicKind kind, int meshes) const {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = kind == TopicKind::Static ? 64 : kStreamDepth * 8;
+  // Readers take samples as they come; keep room for several writers' worth.
+  q.history().depth = (kind == TopicKind::Static ? kStaticDepth : kStreamDepth * 8) * std::max(1, meshes);
   return q;
 }
 

@@ -70,14 +70,15 @@ class Runtime {
     plan_reader_ = session_.reader<contract::RunPlan>(topics::kRunPlan, TopicKind::Static);
     command_reader_ = session_.reader<contract::StepCommand>(topics::kStepCommand, TopicKind::Stream);
     stages_ = solver_.stages();
+    std::map<std::string, int> inputs_per_topic, outputs_per_topic;
     for (const auto& stage : stages_) {
-      for (const auto& in : stage.inputs)
-        if (!field_readers_.count(in.topic))
-          field_readers_[in.topic] = session_.reader<contract::FieldSample>(in.topic, TopicKind::Stream);
-      for (const auto& out : stage.outputs)
-        if (!field_writers_.count(out.topic))
-          field_writers_[out.topic] = session_.writer<contract::FieldSample>(out.topic, TopicKind::Stream);
+      for (const auto& in : stage.inputs) ++inputs_per_topic[in.topic];
+      for (const auto& out : stage.outputs) ++outputs_per_topic[out.topic];
     }
+    for (const auto& [topic, n] : inputs_per_topic)
+      field_readers_[topic] = session_.reader<contract::FieldSample>(topic, TopicKind::Stream, n);
+    for (const auto& [topic, n] : outputs_per_topic)
+      field_writers_[topic] = session_.writer<contract::FieldSample>(topic, TopicKind::Stream, n);
     publish_static();
     spdlog::info("{}: announced as role '{}' on DDS domain {} partition {}", options_.instance,
                  solver_.role(), session_.domain(), session_.partition());
@@ -109,7 +110,7 @@ class Runtime {
           fail(cmd, e.what());
           return 1;
         } catch (const std::exception& e) {
-          fail(cmd, fmt::format("solver error at step {} iteration {}: {}", cmd.step(), cmd.iteration(), e.what()));
+          fail(cmd, fmt::format("error at step {} iteration {}: {}", cmd.step(), cmd.iteration(), e.what()));
           return 1;
         }
       }
@@ -118,7 +119,7 @@ class Runtime {
       return 1;
     } catch (const NodeFailure& e) {
       spdlog::error("{}: {}", options_.instance, e.what());
-      return 2;
+      return 1;
     }
   }
 
@@ -178,6 +179,8 @@ class Runtime {
     while (!have_plan_) {
       pump();
       if (have_plan_) break;
+      for (const auto& c : commands_)
+        if (c.action() == contract::STOP) throw NodeFailure("stopped by the coordinator before the run started");
       if (Clock::now() > deadline)
         throw NodeFailure(fmt::format("no run plan from a coordinator of run '{}' within {} s", options_.run_id,
                                       options_.plan_timeout.count() / 1000));
@@ -189,6 +192,7 @@ class Runtime {
     if (have_plan_) return;
     have_plan_ = true;
     coordinator_prefix_ = writer;
+    // Commands seen before the plan came from the same coordinator.
     implicit_ = plan.scheme() == "implicit";
     predictor_order_ = plan.predictor() == "linear" ? 1 : plan.predictor() == "quadratic" ? 2 : 0;
     AccelerationOptions a;
@@ -230,6 +234,7 @@ class Runtime {
       if (r.data.run_id() == options_.run_id) apply_plan(r.data, r.writer_prefix);
     for (auto& r : command_reader_.take_all()) {
       if (r.data.run_id() != options_.run_id) continue;
+      if (coordinator_prefix_.empty()) coordinator_prefix_ = r.writer_prefix;
       if (r.data.sequence_number() <= last_sequence_) continue;  // duplicate
       last_sequence_ = r.data.sequence_number();
       commands_.push_back(std::move(r.data));
@@ -365,6 +370,8 @@ void Runtime::execute(const contract::StepCommand& cmd) {
   if (advance) {
     if (started_ && cmd.step() != step_ + 1)
       throw NodeFailure(fmt::format("ADVANCE to step {} after step {}", cmd.step(), step_));
+    if (!started_ && cmd.step() != 0)
+      throw NodeFailure(fmt::format("ADVANCE to step {} before step 0 or a RESTORE", cmd.step()));
     if (started_) {
       if (feedback_size_ > 0) {
         feedback_history_.push_front(feedback_output_);
@@ -435,7 +442,12 @@ void Runtime::execute(const contract::StepCommand& cmd) {
       inputs.set(b.topic, b.mesh_id, std::move(v));
     }
     FieldSet outputs;
-    solver_.compute(stage.name, info, inputs, outputs, monitors_);
+    try {
+      solver_.compute(stage.name, info, inputs, outputs, monitors_);
+    } catch (const std::exception& e) {
+      throw NodeFailure(fmt::format("solver error in stage '{}' at step {} iteration {}: {}", stage.name, cmd.step(),
+                                    cmd.iteration(), e.what()));
+    }
     for (const auto& out : stage.outputs) {
       if (!outputs.has(out.topic, out.mesh_id))
         throw NodeFailure(fmt::format("solver stage '{}' produced no {} for mesh '{}'", stage.name, out.topic,
@@ -528,6 +540,8 @@ void Runtime::read_restart(const contract::StepCommand& cmd) {
     StateReader acc_reader(acc, file);
     accelerator_->load(acc_reader);
     solver_.restore_state(r.bytes());
+    if (!r.at_end() || !acc_reader.at_end())
+      throw NodeFailure(fmt::format("{} does not match this node's solver and coupling settings", file));
     if (feedback_output_.size() != feedback_size_)
       throw NodeFailure(fmt::format("{}: feedback of {} values, this run plan has {}", file, feedback_output_.size(),
                                     feedback_size_));
@@ -578,7 +592,8 @@ NodeOptions parse_node_command_line(int argc, char** argv, const std::string& de
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    std::exit(app.exit(e));
+    const int code = app.exit(e);
+    std::exit(code == 0 ? 0 : 2);  // --help is 0; any usage error is 2 (bad configuration or usage)
   }
   o.plan_timeout = std::chrono::milliseconds(plan_timeout_s * 1000);
   o.dds.run_id = o.run_id;
@@ -597,9 +612,12 @@ int run_node(CoupledSolver& solver, const NodeOptions& options) {
   try {
     Runtime runtime(solver, options);
     return runtime.run();
-  } catch (const std::exception& e) {
+  } catch (const ConfigError& e) {
     spdlog::error("{}: {}", options.instance, e.what());
     return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", options.instance, e.what());
+    return 1;
   }
 }
 

@@ -158,6 +158,14 @@ TEST(RunPlan, RejectsAnnouncementsThatDoNotFit) {
                "node 'fluid' reads D on mesh 'beam', but no node writes it");
   expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3), spec("L", 3)})},
                "L on mesh 'beam' is written by both");
+  c.convergence.fields = {"D/wing"};
+  expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)})},
+               "coupling.convergence.fields names 'D/wing', which no node reads; fields of this run: D/beam, L/beam");
+  c.convergence.fields.clear();
+  auto broken = fluid;
+  broken.stage_of_input({"elsewhere"});
+  expect_error({broken, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)})},
+               "node 'fluid' reads in stage 'elsewhere', which it does not announce");
   c.order = {"fluid"};
   expect_error({fluid, participant("structure", "dynamics", {spec("L", 3)}, {spec("D", 3)})},
                "stage 'dynamics' of node 'structure' is missing from coupling.order");

@@ -48,11 +48,12 @@ inline constexpr const char* kVolumeMesh = "partita/VolumeMesh";
 inline constexpr const char* kContractVersion = "1";
 inline constexpr const char* kSoftwareVersion = "0.1.0";
 
-// Static data (announcements, meshes, the run plan): written once, kept for late joiners.
-// Stream data (commands, reports, fields, monitors): the lock step lets a writer run at
-// most two samples ahead of a reader, so a depth of 8 can never drop a step's sample.
+// Static data (announcements, meshes, the run plan): written once per mesh, kept for late
+// joiners. Stream data (commands, reports, fields, monitors): the lock step lets a writer
+// run at most two time levels ahead of a reader, so a depth of 8 samples per mesh the
+// writer writes on the topic can never drop a step's sample (`meshes` below).
 enum class TopicKind { Static, Stream };
-inline constexpr int kStaticDepth = 1;
+inline constexpr int kStaticDepth = 64;
 inline constexpr int kStreamDepth = 8;
 
 struct DdsOptions {
@@ -146,13 +147,16 @@ class Session : private fdds::DomainParticipantListener {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
+  // `meshes`: how many samples one time level puts on this topic (patches, blocks).
   template <class T>
-  Writer<T> writer(const std::string& topic, TopicKind kind) {
-    return Writer<T>(publisher_->create_datawriter(topic_for<T>(topic), writer_qos(kind)));
+  Writer<T> writer(const std::string& topic, TopicKind kind, int meshes = 1) {
+    auto* w = publisher_->create_datawriter(topic_for<T>(topic), writer_qos(kind, meshes));
+    if (w == nullptr) throw DdsError("cannot create DDS writer for " + topic);
+    return Writer<T>(w);
   }
   template <class T>
-  Reader<T> reader(const std::string& topic, TopicKind kind) {
-    auto* r = subscriber_->create_datareader(topic_for<T>(topic), reader_qos(kind));
+  Reader<T> reader(const std::string& topic, TopicKind kind, int meshes = 1) {
+    auto* r = subscriber_->create_datareader(topic_for<T>(topic), reader_qos(kind, meshes));
     if (r == nullptr) throw DdsError("cannot create DDS reader for " + topic);
     waitset_.attach_condition(r->get_statuscondition());
     r->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
@@ -180,8 +184,8 @@ class Session : private fdds::DomainParticipantListener {
     topics_[name] = t;
     return t;
   }
-  fdds::DataWriterQos writer_qos(TopicKind kind) const;
-  fdds::DataReaderQos reader_qos(TopicKind kind) const;
+  fdds::DataWriterQos writer_qos(TopicKind kind, int meshes) const;
+  fdds::DataReaderQos reader_qos(TopicKind kind, int meshes) const;
   void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
