@@ -1,0 +1,14 @@
+find_package(SUNDIALS 6.4 REQUIRED)
+add_library(partita_structure STATIC
+  src/linear_structure.cpp
+  src/modal.cpp
+  src/direct.cpp
+  src/structure_solver.cpp)
+target_include_directories(partita_structure PUBLIC include)
+target_link_libraries(partita_structure PUBLIC partita_coupling SUNDIALS::ida_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)
+target_compile_options(partita_structure PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(structure_node structure_node.cpp)
+target_link_libraries(structure_node PRIVATE partita_structure)
+target_compile_options(structure_node PRIVATE ${PARTITA_WARNINGS})

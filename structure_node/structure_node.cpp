@@ -1,0 +1,17 @@
+// structure_node: a thin main around StructureSolver (docs/structure.md).
+#include <spdlog/spdlog.h>
+
+#include "partita/structure/structure_solver.hpp"
+
+int main(int argc, char** argv) {
+  const partita::NodeOptions options =
+      partita::parse_node_command_line(argc, argv, "Partita structure node: beam, typical section or modal model");
+  try {
+    partita::structure::StructureSolver solver(partita::node_section(options), options.instance,
+                                               options.check_only ? std::string() : options.output_dir);
+    return partita::run_node(solver, options);
+  } catch (const partita::ConfigError& e) {
+    spdlog::error("{}: {}", options.instance, e.what());
+    return 2;
+  }
+}
