@@ -60,7 +60,7 @@ RunConfig read_run_config(const std::string& case_file) {
   if (c.acceleration.omega <= 0.0 || c.acceleration.omega > 2.0) acc.fail("omega", "must be in (0, 2]");
   c.acceleration.reuse = static_cast<int>(acc.get_int("reuse", 0));
   c.acceleration.max_columns = static_cast<int>(acc.get_int("max_columns", 100));
-  c.acceleration.filter = acc.get_double("filter", 1e-10);
+  c.acceleration.filter = acc.get_double("filter", 1e-6);
   if (c.acceleration.reuse < 0) acc.fail("reuse", "must not be negative");
   if (c.acceleration.max_columns < 1) acc.fail("max_columns", "must be at least 1");
 

@@ -23,7 +23,7 @@ NewmarkState newmark_step(const NewmarkState& s, double m, double c, double k, d
 OscillatorParameters read_parameters(const CaseNode& n) {
   n.reject_unknown_keys({"executable", "role", "side", "mass", "damping", "stiffness", "coupling_stiffness",
                          "initial_displacement", "initial_velocity", "newmark_beta", "newmark_gamma", "fault",
-                         "fault_step"});
+                         "fault_step", "mesh_id", "points", "attach_point"});
   OscillatorParameters p;
   p.side = n.get_choice("side", {"fluid", "structure"}, "structure");
   p.mass = n.get_double("mass");
@@ -37,14 +37,20 @@ OscillatorParameters read_parameters(const CaseNode& n) {
   p.v0 = n.get_double("initial_velocity", 0.0);
   p.beta = n.get_double("newmark_beta", 0.25);
   p.gamma = n.get_double("newmark_gamma", 0.5);
+  p.mesh_id = n.get_string("mesh_id", "interface");
+  p.points = n.get_int("points", 1);
+  if (p.points < 1) n.fail("points", "must be at least 1");
+  p.attach_point = n.get_int("attach_point", 0);
+  if (p.attach_point < 0 || p.attach_point >= p.points) n.fail("attach_point", "must be a point index below 'points'");
   p.fault = n.get_choice("fault", {"none", "hang", "error"}, "none");
   p.fault_step = n.get_int("fault_step", -1);
   return p;
 }
 
 std::vector<Stage> OscillatorSolver::stages() const {
-  const FieldSpecification disp{topics::kStructuralDisplacement, kMesh, 1, 6};
-  const FieldSpecification load{topics::kStructuralLoads, kMesh, 1, 6};
+  const auto count = static_cast<std::uint32_t>(p_.points);
+  const FieldSpecification disp{topics::kStructuralDisplacement, p_.mesh_id, count, 6};
+  const FieldSpecification load{topics::kStructuralLoads, p_.mesh_id, count, 6};
   if (p_.side == "fluid") return {Stage{"flow", {disp}, {load}}};
   return {Stage{"dynamics", {load}, {disp}}};
 }
@@ -55,11 +61,12 @@ void OscillatorSolver::compute(const std::string&, const StepInfo& step, const F
     if (p_.fault == "hang") std::this_thread::sleep_for(std::chrono::hours(24));
     throw std::runtime_error("fault injected by the case file (fault: error)");
   }
-  std::vector<double> out(6, 0.0);
+  std::vector<double> out(static_cast<std::size_t>(6 * p_.points), 0.0);
+  const auto at = static_cast<std::size_t>(6 * p_.attach_point + kDof);
   if (p_.side == "fluid") {
     // Lagged input: absent at step 0, where the structure is at its reference position.
-    const double x2 = inputs.has(topics::kStructuralDisplacement, kMesh)
-                          ? inputs.get(topics::kStructuralDisplacement, kMesh)[kDof]
+    const double x2 = inputs.has(topics::kStructuralDisplacement, p_.mesh_id)
+                          ? inputs.get(topics::kStructuralDisplacement, p_.mesh_id)[at]
                           : 0.0;
     const double k_eff = p_.stiffness + p_.coupling_stiffness;
     if (step.step == 0) {
@@ -68,19 +75,19 @@ void OscillatorSolver::compute(const std::string&, const StepInfo& step, const F
     } else {
       state_ = newmark_step(state_, p_.mass, p_.damping, k_eff, p_.coupling_stiffness * x2, step.dt, p_.beta, p_.gamma);
     }
-    out[kDof] = p_.coupling_stiffness * (state_.x - x2);
-    outputs.set(topics::kStructuralLoads, kMesh, out);
-    monitors.add("force", out[kDof]);
+    out[at] = p_.coupling_stiffness * (state_.x - x2);
+    outputs.set(topics::kStructuralLoads, p_.mesh_id, out);
+    monitors.add("force", out[at]);
   } else {
-    const double f = inputs.get(topics::kStructuralLoads, kMesh)[kDof];
+    const double f = inputs.get(topics::kStructuralLoads, p_.mesh_id)[at];
     if (step.step == 0) {
       state_ = {p_.x0, p_.v0, 0.0};
       state_.a = (f - p_.damping * state_.v - p_.stiffness * state_.x) / p_.mass;
     } else {
       state_ = newmark_step(state_, p_.mass, p_.damping, p_.stiffness, f, step.dt, p_.beta, p_.gamma);
     }
-    out[kDof] = state_.x;
-    outputs.set(topics::kStructuralDisplacement, kMesh, out);
+    out[at] = state_.x;
+    outputs.set(topics::kStructuralDisplacement, p_.mesh_id, out);
   }
   monitors.add("x", state_.x);
   monitors.add("v", state_.v);
@@ -100,9 +107,11 @@ void OscillatorSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
 std::vector<contract::StructuralMesh> OscillatorSolver::structural_meshes() const {
   if (p_.side != "structure") return {};
   contract::StructuralMesh m;
-  m.mesh_id(kMesh);
-  m.node_ids({1});
-  m.xyz({0.0, 0.0, 0.0});
+  m.mesh_id(p_.mesh_id);
+  std::vector<int32_t> ids;
+  for (long i = 0; i < p_.points; ++i) ids.push_back(static_cast<int32_t>(i + 1));
+  m.node_ids(ids);
+  m.xyz(std::vector<double>(static_cast<std::size_t>(3 * p_.points), 0.0));
   m.active_dofs({0, 0, 1, 0, 0, 0});
   return {m};
 }

@@ -29,6 +29,12 @@ struct OscillatorParameters {
   double coupling_stiffness = 0.0;  // fluid side only
   double x0 = 0.0, v0 = 0.0;
   double beta = 0.25, gamma = 0.5;
+  // The structural mesh the oscillator exchanges with, and the point it acts on (its z
+  // translation); by default the one-point mesh "interface". A fluid-side oscillator can
+  // so hang on any structure node's mesh, e.g. at the tip of a beam.
+  std::string mesh_id = "interface";
+  long points = 1;
+  long attach_point = 0;
   // Test hooks: make the node misbehave at one step ("hang" or "error").
   std::string fault;
   long fault_step = -1;
@@ -36,8 +42,7 @@ struct OscillatorParameters {
 
 OscillatorParameters read_parameters(const CaseNode& section);
 
-inline constexpr const char* kMesh = "interface";  // one structural node, six DOFs
-inline constexpr int kDof = 2;                     // the oscillators move along z
+inline constexpr int kDof = 2;  // the oscillators move along z
 
 class OscillatorSolver final : public CoupledSolver {
  public:

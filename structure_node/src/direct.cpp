@@ -64,7 +64,8 @@ DirectIntegrator::DirectIntegrator(const LinearStructure& s, const DirectOptions
   ida_->A = SUNBandMatrix(N, band, band, ida_->ctx);
   ida_->LS = SUNLinSol_Band(ida_->y, ida_->A, ida_->ctx);
   check(IDASetLinearSolver(ida_->mem, ida_->LS, ida_->A), "IDASetLinearSolver");
-  check(IDASetMaxNumSteps(ida_->mem, 100000), "IDASetMaxNumSteps");
+  check(IDASetMaxNumSteps(ida_->mem, 1000000), "IDASetMaxNumSteps");
+  check(IDASetMaxOrd(ida_->mem, o.max_order), "IDASetMaxOrd");
   q_ = v_ = Eigen::VectorXd::Zero(n);
 }
 

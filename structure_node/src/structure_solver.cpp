@@ -142,10 +142,12 @@ StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance,
 
   if (solver_kind_ == "direct") {
     const CaseNode o = n.optional_child("direct");
-    o.reject_unknown_keys({"relative_tolerance", "absolute_tolerance"});
+    o.reject_unknown_keys({"relative_tolerance", "absolute_tolerance", "max_order"});
     DirectOptions opt;
-    opt.relative_tolerance = o.get_double("relative_tolerance", 1e-10);
-    opt.absolute_tolerance = o.get_double("absolute_tolerance", 1e-14);
+    opt.relative_tolerance = o.get_double("relative_tolerance", 1e-8);
+    opt.absolute_tolerance = o.get_double("absolute_tolerance", 1e-12);
+    opt.max_order = static_cast<int>(o.get_int("max_order", 5));
+    if (opt.max_order < 1 || opt.max_order > 5) o.fail("max_order", "must be between 1 and 5");
     if (!damping.modal_ratios.empty())
       d.fail("modal", "the direct solver takes Rayleigh damping (rayleigh_mass, rayleigh_stiffness) only");
     opt.rayleigh_mass = damping.rayleigh_mass;

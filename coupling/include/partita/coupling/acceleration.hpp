@@ -23,7 +23,7 @@ struct AccelerationOptions {
   double omega = 0.5;               // constant factor, or the first one of each step
   int reuse = 0;                    // IQN-ILS: past steps whose columns are kept
   int max_columns = 100;            // IQN-ILS: cap on the number of columns
-  double filter = 1e-10;            // IQN-ILS: drop a column whose new direction is below filter*|column|
+  double filter = 1e-6;             // IQN-ILS: drop a column whose new direction is below filter*|column|
 };
 
 class Accelerator {

@@ -17,8 +17,9 @@
 namespace partita::structure {
 
 struct DirectOptions {
-  double relative_tolerance = 1e-10;
-  double absolute_tolerance = 1e-14;
+  double relative_tolerance = 1e-8;
+  double absolute_tolerance = 1e-12;
+  int max_order = 5;  // BDF order limit; orders 1 and 2 are A-stable (step over undamped high modes)
   double rayleigh_mass = 0.0, rayleigh_stiffness = 0.0;  // C = a M + b K
 };
 
