@@ -1,3 +1,7 @@
 add_executable(bench_transport bench_transport.cpp)
 target_link_libraries(bench_transport PRIVATE partita_coupling benchmark::benchmark)
 target_compile_options(bench_transport PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(bench_structure bench_structure.cpp)
+target_link_libraries(bench_structure PRIVATE partita_structure benchmark::benchmark)
+target_compile_options(bench_structure PRIVATE ${PARTITA_WARNINGS})

@@ -39,7 +39,7 @@ void check(int flag, const char* what) {
 }  // namespace
 
 DirectIntegrator::DirectIntegrator(const LinearStructure& s, const DirectOptions& o)
-    : M_(s.M.sparseView()), K_(s.K.sparseView()), T_(s.T), o_(o) {
+    : M_(s.M.sparseView()), K_(s.K.sparseView()), T_(s.T.sparseView()), o_(o) {
   C_ = o.rayleigh_mass * M_ + o.rayleigh_stiffness * K_;
   M_factor_.compute(M_);
   if (M_factor_.info() != Eigen::Success) throw std::runtime_error("direct integrator: mass matrix not positive definite");

@@ -44,7 +44,7 @@ class DirectIntegrator {
 
  private:
   Eigen::SparseMatrix<double> M_, C_, K_;
-  Eigen::MatrixXd T_;
+  Eigen::SparseMatrix<double> T_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> M_factor_;
   DirectOptions o_;
   Eigen::VectorXd q_, v_, R0_, R1_;
