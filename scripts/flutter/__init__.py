@@ -1,0 +1,1 @@
+"""Flutter tooling: monolithic reference, damping estimation, sweeps and plots (docs/flutter.md)."""
