@@ -1,0 +1,75 @@
+"""Flutter of the typical section found through the DDS processes by the sweep tooling,
+against the monolithic eigenvalue reference; and the coupling schemes compared."""
+import copy
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+import yaml
+
+import harness as h
+
+SWEEP = os.path.join(h.ROOT, "scripts", "flutter_sweep")
+with open(os.path.join(h.ROOT, "cases", "typical_section_flutter.yaml")) as f:
+    BASE = yaml.safe_load(f)
+
+
+def sweep(tmp, name, values, **coupling_and_time):
+    case = copy.deepcopy(BASE)
+    for k, v in coupling_and_time.get("coupling", {}).items():
+        case["coupling"][k] = v
+    case["time"].update(coupling_and_time.get("time", {}))
+    path = h.write_case(tmp, case, f"{name}.yaml")
+    out = os.path.join(tmp, name)
+    result = subprocess.run([sys.executable, SWEEP, path, "--values", ",".join(str(v) for v in values),
+                             "--output", out, "--sample-dt", "0.005", "--bin", h.BIN],
+                            capture_output=True, text=True, timeout=900)
+    if result.returncode != 0:
+        raise AssertionError(result.stdout + result.stderr)
+    with open(os.path.join(out, "flutter.json")) as f:
+        return json.load(f)
+
+
+class TypicalSectionFlutter(unittest.TestCase):
+    def test_implicit_co_simulation_finds_the_reference_flutter_point(self):
+        tmp = h.workdir("flutter")
+        report = sweep(tmp, "implicit", [44, 46, 48, 50])
+        fl, ref = report["flutter"], report["reference"]
+        print(f"implicit: U_f {fl['speed']:.4f} m/s vs reference {ref['speed']:.4f} ({100 * ref['speed_error']:+.2f} %), "
+              f"omega_f {fl['frequency']:.4f} vs {ref['frequency']:.4f} rad/s ({100 * ref['frequency_error']:+.2f} %), "
+              f"FSI {fl['flutter_speed_index']:.4f}")
+        self.assertLess(abs(ref["speed_error"]), 0.01)
+        self.assertLess(abs(ref["frequency_error"]), 0.01)
+        for name in ("damping.png", "histories.png"):
+            self.assertTrue(os.path.getsize(os.path.join(tmp, "implicit", name)) > 10000, name)
+        with open(os.path.join(tmp, "implicit", "damping.csv")) as f:
+            self.assertEqual(len(f.read().splitlines()), 5)
+
+    def test_explicit_phase_lag_shifts_the_flutter_point_and_shrinks_with_dt(self):
+        # Near flutter the damping falls by 0.03 per m/s, so the staggered scheme's lag
+        # moves the flutter speed only a little; it shows plainly in the flutter frequency.
+        tmp = h.workdir("flutter-schemes")
+        values = [45.5, 46.5, 47.5]
+        found = {}
+        for name, coupling, dt in (("explicit-4ms", {"scheme": "serial-explicit", "predictor": "none"}, 0.004),
+                                   ("explicit-2ms", {"scheme": "serial-explicit", "predictor": "none"}, 0.002),
+                                   ("explicit-1ms", {"scheme": "serial-explicit", "predictor": "none"}, 0.001),
+                                   ("predictor-4ms", {"scheme": "serial-explicit", "predictor": "linear"}, 0.004),
+                                   ("implicit-4ms", {}, 0.004)):
+            report = sweep(tmp, name, values, coupling=coupling, time={"dt": dt, "steps": int(round(1.5 / dt))})
+            found[name] = (report["reference"]["speed_error"], report["reference"]["frequency_error"])
+        for name, (du, dw) in found.items():
+            print(f"{name}: flutter speed {100 * du:+.2f} %, flutter frequency {100 * dw:+.2f} % vs reference")
+        e4, e2, e1 = (abs(found[f"explicit-{k}ms"][1]) for k in (4, 2, 1))
+        self.assertGreater(e4, 0.02)  # the phase lag shows
+        self.assertTrue(0.35 < e2 / e4 < 0.65 and 0.35 < e1 / e2 < 0.65, "first order in dt")
+        self.assertLess(abs(found["predictor-4ms"][1]), e4 / 3)
+        for name, (du, dw) in found.items():
+            self.assertLess(abs(du), 0.01, name)
+        self.assertLess(abs(found["implicit-4ms"][1]), 0.01)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
