@@ -71,5 +71,22 @@ class TypicalSectionFlutter(unittest.TestCase):
         self.assertLess(abs(found["implicit-4ms"][1]), 0.01)
 
 
+class WingPistonFlutter(unittest.TestCase):
+    def test_beam_wing_with_piston_theory_finds_the_reference_flutter_point(self):
+        tmp = h.workdir("flutter-wing")
+        out = os.path.join(tmp, "sweep")
+        result = subprocess.run([sys.executable, SWEEP, os.path.join(h.ROOT, "cases", "wing_piston_flutter.yaml"),
+                                 "--parameter", "nodes.fluid.dynamic_pressure",
+                                 "--values", "110000,120000,130000,140000", "--skip", "0.1", "--sample-dt", "0.001",
+                                 "--output", out, "--bin", h.BIN], capture_output=True, text=True, timeout=900)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        with open(os.path.join(out, "flutter.json")) as f:
+            ref = json.load(f)["reference"]
+        print(f"wing, piston theory: U_f {100 * ref['speed_error']:+.2f} %, omega_f {100 * ref['frequency_error']:+.2f} % "
+              "vs reference")
+        self.assertLess(abs(ref["speed_error"]), 0.01)
+        self.assertLess(abs(ref["frequency_error"]), 0.02)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
