@@ -202,3 +202,12 @@ def alive(pid):
             return f.read().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+
+def leftover_shared_memory(run_id):
+    """Fast DDS shared-memory port files of a run's domain still in /dev/shm."""
+    import importlib.machinery
+    launcher = importlib.machinery.SourceFileLoader("partita_launcher", PARTITA).load_module()
+    domain = launcher.domain_for_run(run_id)
+    ports = {7400 + 250 * domain + offset + 2 * pid for pid in range(32) for offset in (10, 11)}
+    return [f for f in os.listdir("/dev/shm") if any(f"port{p}" in f for p in ports)]

@@ -49,6 +49,7 @@ class NodeFailures(unittest.TestCase):
         finite_history(self, out)
         for name, pid in pids.items():
             self.assertFalse(h.alive(pid), f"{name} (pid {pid}) still running")
+        self.assertEqual(h.leftover_shared_memory(h.processes(out)["run_id"]), [])
 
     def test_hung_node_is_caught_by_the_deadline(self):
         tmp = h.workdir("hang")
