@@ -14,7 +14,7 @@ AeroParameters read_aero_parameters(const CaseNode& n) {
   n.reject_unknown_keys({"executable", "role", "model", "aerodynamics", "density", "speed", "dynamic_pressure", "mach",
                          "piston_mach", "mesh_id", "points", "axis", "strips", "semichord", "elastic_axis", "span"});
   AeroParameters p;
-  p.model = n.get_choice("model", {"strip-theory", "piston-theory"}, "strip-theory");
+  p.model = n.get_choice("model", {"strip-theory", "piston-theory", "piston-surface"}, "strip-theory");
   p.aerodynamics = n.get_choice("aerodynamics", {"unsteady", "quasi-steady"}, "unsteady");
   p.density = n.get_double("density");
   if (!(p.density > 0)) n.fail("density", "must be positive");

@@ -183,13 +183,10 @@ contract::RunPlan build_plan(const RunConfig& config, const std::string& run_id,
     if (!measured.count(f))
       throw PlanError(fmt::format("{}: coupling.convergence.fields names '{}', which no node reads; fields of this run: {}",
                                   config.case_file, f, fmt::join(measured, ", ")));
-  // Stages of one node must run in the node's own order.
-  for (const auto& p : participants)
-    for (std::size_t i = 1; i < p.stages().size(); ++i)
-      if (position.at({p.instance(), p.stages()[i]}) < position.at({p.instance(), p.stages()[i - 1]}))
-        throw PlanError(fmt::format("{}: coupling.order puts stage '{}' of '{}' before '{}'; the node runs them in "
-                                    "the order it announces",
-                                    config.case_file, p.stages()[i], p.instance(), p.stages()[i - 1]));
+  std::vector<std::pair<int, std::string>> ordered;
+  for (const auto& [key, pos] : position) ordered.emplace_back(pos, key.first + "." + key.second);
+  std::sort(ordered.begin(), ordered.end());
+  for (const auto& [pos, name] : ordered) plan.stage_order().push_back(name);
   return plan;
 }
 

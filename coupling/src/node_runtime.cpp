@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -69,6 +70,7 @@ class Runtime {
     report_writer_ = session_.writer<contract::StepReport>(topics::kStepReport, TopicKind::Stream);
     plan_reader_ = session_.reader<contract::RunPlan>(topics::kRunPlan, TopicKind::Static);
     command_reader_ = session_.reader<contract::StepCommand>(topics::kStepCommand, TopicKind::Stream);
+    wait_for_meshes();
     stages_ = solver_.stages();
     std::map<std::string, int> inputs_per_topic, outputs_per_topic;
     for (const auto& stage : stages_) {
@@ -174,6 +176,30 @@ class Runtime {
     participant_writer_.write(p);
   }
 
+  // Meshes announced by other nodes, for solvers that need them to declare their stages.
+  void wait_for_meshes() {
+    std::vector<contract::SurfaceMesh> surfaces;
+    std::vector<contract::StructuralMesh> structures;
+    if (solver_.configure(surfaces, structures)) return;
+    auto surface_reader = session_.reader<contract::SurfaceMesh>(topics::kSurfaceMesh, TopicKind::Static);
+    auto structural_reader = session_.reader<contract::StructuralMesh>(topics::kStructuralMesh, TopicKind::Static);
+    const auto deadline = Clock::now() + options_.plan_timeout;
+    for (;;) {
+      if (g_terminate.load()) throw NodeFailure("terminated by signal");
+      bool fresh = false;
+      for (auto& r : surface_reader.take_all())
+        if (r.data.run_id() == options_.run_id) surfaces.push_back(std::move(r.data)), fresh = true;
+      for (auto& r : structural_reader.take_all())
+        if (r.data.run_id() == options_.run_id) structures.push_back(std::move(r.data)), fresh = true;
+      if (fresh && solver_.configure(surfaces, structures)) return;
+      if (Clock::now() > deadline)
+        throw NodeFailure(fmt::format("the meshes this node needs were not announced within {} s ({} surface and {} "
+                                      "structural meshes seen)",
+                                      options_.plan_timeout.count() / 1000, surfaces.size(), structures.size()));
+      session_.wait(std::chrono::milliseconds(100));
+    }
+  }
+
   void wait_for_plan() {
     const auto deadline = Clock::now() + options_.plan_timeout;
     while (!have_plan_) {
@@ -213,6 +239,14 @@ class Runtime {
       bindings_.push_back(in);
     }
     feedback_size_ = offset;
+    // Run the stages in the plan's order (an interface node's displacement stage may come
+    // before its load stage).
+    auto rank = [&](const Stage& s) {
+      const auto& order = plan.stage_order();
+      const auto it = std::find(order.begin(), order.end(), options_.instance + "." + s.name);
+      return it == order.end() ? order.size() : static_cast<std::size_t>(it - order.begin());
+    };
+    std::stable_sort(stages_.begin(), stages_.end(), [&](const Stage& x, const Stage& y) { return rank(x) < rank(y); });
     for (const auto& stage : stages_)
       for (const auto& in : stage.inputs)
         if (!find_binding(in.topic, in.mesh_id))

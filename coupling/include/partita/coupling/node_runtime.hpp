@@ -67,6 +67,13 @@ class CoupledSolver {
   // All time-integration state, so that ITERATE can restore the state of step n-1.
   virtual std::vector<std::uint8_t> save_state() const = 0;
   virtual void restore_state(const std::vector<std::uint8_t>& state) = 0;
+  // For nodes whose stages depend on meshes that other nodes announce (the interface
+  // node): called before stages() with every SurfaceMesh and StructuralMesh of the run
+  // seen so far, again as more arrive; return true once everything needed is there.
+  virtual bool configure(const std::vector<contract::SurfaceMesh>& /*surfaces*/,
+                         const std::vector<contract::StructuralMesh>& /*structures*/) {
+    return true;
+  }
   // Static meshes this node owns, written once before the run starts.
   virtual std::vector<contract::SurfaceMesh> surface_meshes() const { return {}; }
   virtual std::vector<contract::StructuralMesh> structural_meshes() const { return {}; }
