@@ -5,3 +5,7 @@ target_compile_options(bench_transport PRIVATE ${PARTITA_WARNINGS})
 add_executable(bench_structure bench_structure.cpp)
 target_link_libraries(bench_structure PRIVATE partita_structure benchmark::benchmark)
 target_compile_options(bench_structure PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(bench_interface bench_interface.cpp)
+target_link_libraries(bench_interface PRIVATE partita_interface benchmark::benchmark)
+target_compile_options(bench_interface PRIVATE ${PARTITA_WARNINGS})
