@@ -11,6 +11,12 @@ namespace {
 
 // x of a patch boundary column (i fixed) at planform y, along its polyline in j.
 double edge_x(const Patch& p, int i, double y) {
+  // Round-off can put the root or tip station a hair outside the edge's y range.
+  const double ya = p.at(i, 0).y(), yb = p.at(i, p.nj - 1).y();
+  const double tol = 1e-9 * std::max(std::abs(yb - ya), 1e-300);
+  if (y < std::min(ya, yb) - tol || y > std::max(ya, yb) + tol)
+    throw std::invalid_argument(fmt::format("patch '{}': no boundary point at y = {:.6g}", p.name, y));
+  y = std::clamp(y, std::min(ya, yb), std::max(ya, yb));
   for (int j = 0; j + 1 < p.nj; ++j) {
     const double y0 = p.at(i, j).y(), y1 = p.at(i, j + 1).y();
     if ((y - y0) * (y - y1) <= 0 && y0 != y1) {
