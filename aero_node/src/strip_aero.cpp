@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstring>
+#include "partita/coupling/state_io.hpp"
 
 namespace partita::aero {
 namespace {
@@ -152,17 +152,19 @@ void StripAerodynamics::compute(const std::string&, const StepInfo& step, const 
 }
 
 std::vector<std::uint8_t> StripAerodynamics::save_state() const {
-  std::vector<std::uint8_t> bytes(sizeof(int) + state_.size() * sizeof(StripState));
-  std::memcpy(bytes.data(), &levels_, sizeof(int));
-  std::memcpy(bytes.data() + sizeof(int), state_.data(), state_.size() * sizeof(StripState));
-  return bytes;
+  StateWriter w;
+  w.u64(static_cast<std::uint64_t>(levels_));
+  for (const auto& s : state_)
+    for (double v : {s.h[0], s.h[1], s.h[2], s.alpha[0], s.alpha[1], s.alpha[2], s.x1, s.x2, s.w}) w.f64(v);
+  return w.data();
 }
 
 void StripAerodynamics::restore_state(const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() != sizeof(int) + state_.size() * sizeof(StripState))
-    throw std::runtime_error("strip aerodynamics: checkpoint of the wrong size");
-  std::memcpy(&levels_, bytes.data(), sizeof(int));
-  std::memcpy(state_.data(), bytes.data() + sizeof(int), state_.size() * sizeof(StripState));
+  StateReader r(bytes, "strip aerodynamics checkpoint");
+  levels_ = static_cast<int>(r.u64());
+  for (auto& s : state_)
+    for (double* v : {&s.h[0], &s.h[1], &s.h[2], &s.alpha[0], &s.alpha[1], &s.alpha[2], &s.x1, &s.x2, &s.w}) *v = r.f64();
+  if (!r.at_end()) throw std::runtime_error("strip aerodynamics: checkpoint of the wrong size");
 }
 
 }  // namespace partita::aero

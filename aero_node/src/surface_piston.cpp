@@ -1,9 +1,10 @@
 #include "partita/aero/surface_piston.hpp"
 
 #include <cmath>
-#include <cstring>
+#include <algorithm>
 
 #include "partita/coupling/dds_session.hpp"
+#include "partita/coupling/state_io.hpp"
 
 namespace partita::aero {
 namespace {
@@ -117,17 +118,19 @@ void SurfacePiston::compute(const std::string&, const StepInfo& step, const Fiel
 }
 
 std::vector<std::uint8_t> SurfacePiston::save_state() const {
-  std::vector<std::uint8_t> bytes(sizeof(int) + history_.size() * sizeof(double));
-  std::memcpy(bytes.data(), &levels_, sizeof(int));
-  std::memcpy(bytes.data() + sizeof(int), history_.data(), history_.size() * sizeof(double));
-  return bytes;
+  StateWriter w;
+  w.u64(static_cast<std::uint64_t>(levels_));
+  w.vector(Eigen::Map<const Eigen::VectorXd>(history_.data(), static_cast<Eigen::Index>(history_.size())));
+  return w.data();
 }
 
 void SurfacePiston::restore_state(const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() != sizeof(int) + history_.size() * sizeof(double))
+  StateReader r(bytes, "surface piston checkpoint");
+  levels_ = static_cast<int>(r.u64());
+  const Eigen::VectorXd h = r.vector();
+  if (static_cast<std::size_t>(h.size()) != history_.size() || !r.at_end())
     throw std::runtime_error("surface piston: checkpoint of the wrong size");
-  std::memcpy(&levels_, bytes.data(), sizeof(int));
-  std::memcpy(history_.data(), bytes.data() + sizeof(int), history_.size() * sizeof(double));
+  std::copy(h.data(), h.data() + h.size(), history_.begin());
 }
 
 }  // namespace partita::aero
