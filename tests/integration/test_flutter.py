@@ -47,6 +47,21 @@ class TypicalSectionFlutter(unittest.TestCase):
         with open(os.path.join(tmp, "implicit", "damping.csv")) as f:
             self.assertEqual(len(f.read().splitlines()), 5)
 
+    def test_quasi_steady_strip_theory_finds_its_reference_flutter_point(self):
+        tmp = h.workdir("flutter-qs")
+        case = copy.deepcopy(BASE)
+        case["nodes"]["fluid"]["aerodynamics"] = "quasi-steady"
+        path = h.write_case(tmp, case, "qs.yaml")
+        out = os.path.join(tmp, "qs")
+        result = subprocess.run([sys.executable, SWEEP, path, "--values", "20,22,24,26", "--output", out,
+                                 "--sample-dt", "0.005", "--bin", h.BIN], capture_output=True, text=True, timeout=900)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        with open(os.path.join(out, "flutter.json")) as f:
+            ref = json.load(f)["reference"]
+        print(f"quasi-steady: U_f {100 * ref['speed_error']:+.2f} %, omega_f {100 * ref['frequency_error']:+.2f} %")
+        self.assertLess(abs(ref["speed_error"]), 0.01)
+        self.assertLess(abs(ref["frequency_error"]), 0.01)
+
     def test_explicit_phase_lag_shifts_the_flutter_point_and_shrinks_with_dt(self):
         # Near flutter the damping falls by 0.03 per m/s, so the staggered scheme's lag
         # moves the flutter speed only a little; it shows plainly in the flutter frequency.
