@@ -19,6 +19,7 @@ AeroParameters read_aero_parameters(const CaseNode& n) {
   p.density = n.get_double("density");
   if (!(p.density > 0)) n.fail("density", "must be positive");
   if (n.has("speed") == n.has("dynamic_pressure")) n.fail("speed", "give exactly one of speed and dynamic_pressure");
+  if (n.has("dynamic_pressure") && n.get_double("dynamic_pressure") < 0) n.fail("dynamic_pressure", "must not be negative");
   p.speed = n.has("speed") ? n.get_double("speed") : std::sqrt(2.0 * n.get_double("dynamic_pressure") / p.density);
   if (p.speed < 0) n.fail("speed", "must not be negative");
   p.mach = n.get_double("mach", 2.0);
@@ -99,7 +100,7 @@ void StripAerodynamics::compute(const std::string&, const StepInfo& step, const 
     const double alpha = u ? Eigen::Vector3d((*u)[base + 3], (*u)[base + 4], (*u)[base + 5]).dot(p_.axis) : 0.0;
     // Backward differences of order up to two over the accepted levels.
     double hd = 0, ad = 0, hdd = 0, add = 0;
-    if (step.step > 0) {
+    if (step.step > 0 && levels_ >= 1) {  // no level yet: the motion's history is unknown
       if (levels_ >= 2) {
         hd = (3 * h - 4 * st.h[0] + st.h[1]) / (2 * dt);
         ad = (3 * alpha - 4 * st.alpha[0] + st.alpha[1]) / (2 * dt);
@@ -144,8 +145,8 @@ void StripAerodynamics::compute(const std::string&, const StepInfo& step, const 
     st.alpha[0] = alpha;
     st.w = w;
   }
+  // Step 0 without its feedback input says nothing about the motion: it is no level.
   if (step.step > 0 || have) levels_ = std::min(levels_ + 1, 3);
-  else levels_ = 1;
   outputs.set(topics::kStructuralLoads, p_.mesh_id, out);
   monitors.add("lift", total_lift);
   monitors.add("moment", total_moment);

@@ -27,6 +27,8 @@ SurfacePistonParameters read_surface_piston_parameters(const CaseNode& n) {
   p.thickness = n.get_double("thickness", 0.0);
   if (!(p.span > 0 && p.root_chord > 0 && p.tip_chord > 0)) n.fail("span", "span and chords must be positive");
   p.density = n.get_double("density");
+  if (!(p.density > 0)) n.fail("density", "must be positive");
+  if (n.has("dynamic_pressure") && n.get_double("dynamic_pressure") < 0) n.fail("dynamic_pressure", "must not be negative");
   if (n.has("speed") == n.has("dynamic_pressure")) n.fail("speed", "give exactly one of speed and dynamic_pressure");
   p.speed = n.has("speed") ? n.get_double("speed") : std::sqrt(2.0 * n.get_double("dynamic_pressure") / p.density);
   p.mach = n.get_double("mach");
@@ -82,9 +84,11 @@ void SurfacePiston::compute(const std::string&, const StepInfo& step, const Fiel
   }
   const double coef = p_.density * p_.speed / p_.mach, dt = step.dt;
   double lift = 0.0;
+  bool have_any = false;
   for (int side = 0; side < 2; ++side) {
     const std::string id = p_.mesh_id + "/" + kSide[side];
     const bool have = inputs.has(topics::kSurfaceDisplacement, id);
+    have_any = have_any || have;
     std::vector<double> w(static_cast<std::size_t>(n), 0.0);
     if (have) {
       const auto& d = inputs.get(topics::kSurfaceDisplacement, id);
@@ -97,7 +101,7 @@ void SurfacePiston::compute(const std::string&, const StepInfo& step, const Fiel
         const int k = j * p_.ni + i;
         const auto h = [&](int level) { return history_[static_cast<std::size_t>(3 * (side * n + k) + level)]; };
         double wd = 0.0;
-        if (step.step > 0) wd = levels_ >= 2 ? (3 * w[k] - 4 * h(0) + h(1)) / (2 * dt) : (w[k] - h(0)) / dt;
+        if (step.step > 0 && levels_ >= 1) wd = levels_ >= 2 ? (3 * w[k] - 4 * h(0) + h(1)) / (2 * dt) : (w[k] - h(0)) / dt;
         const int a = std::max(0, i - 1), b = std::min(p_.ni - 1, i + 1);
         const double wx = (w[static_cast<std::size_t>(j * p_.ni + b)] - w[static_cast<std::size_t>(j * p_.ni + a)]) /
                           (points_[side][static_cast<std::size_t>(j * p_.ni + b)].x() -
@@ -113,7 +117,7 @@ void SurfacePiston::compute(const std::string&, const StepInfo& step, const Fiel
     }
     outputs.set(topics::kSurfacePressure, id, p);
   }
-  levels_ = std::min(levels_ + 1, 3);
+  if (step.step > 0 || have_any) levels_ = std::min(levels_ + 1, 3);  // step 0 without input: no level
   monitors.add("pressure_sum", lift);
 }
 

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
+
 namespace partita::interface {
 
 InterfaceSolver::InterfaceSolver(const CaseNode& n) : file_(n.file()) {
@@ -61,7 +63,25 @@ bool InterfaceSolver::configure(const std::vector<contract::SurfaceMesh>& surfac
       p.points.emplace_back(sp.xyz()[k], sp.xyz()[k + 1], sp.xyz()[k + 2]);
       mean_z += sp.xyz()[k + 2];
     }
-    patch_sides_.push_back(sides_.count(p.name) ? sides_[p.name] : (mean_z >= 0 ? Side::Upper : Side::Lower));
+    // Side: as the case says; else by the patch's name; else by the sign of its mean z.
+    std::string lower_name = p.name;
+    for (auto& ch : lower_name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    double extent = 0;
+    for (const auto& q : p.points) extent = std::max(extent, (q - p.points.front()).norm());
+    mean_z /= static_cast<double>(p.points.size());
+    if (sides_.count(p.name)) {
+      patch_sides_.push_back(sides_[p.name]);
+    } else if (lower_name.find("upper") != std::string::npos) {
+      patch_sides_.push_back(Side::Upper);
+    } else if (lower_name.find("lower") != std::string::npos) {
+      patch_sides_.push_back(Side::Lower);
+    } else if (std::abs(mean_z) > 1e-9 * extent) {
+      patch_sides_.push_back(mean_z > 0 ? Side::Upper : Side::Lower);
+    } else {
+      throw ConfigError(fmt::format("{}: surface mesh '{}' patch '{}' is flat: say whether it is the upper or the "
+                                    "lower surface in interface.sides",
+                                    file_, surface_id_, p.name));
+    }
     patches_.push_back(std::move(p));
   }
   nodes_ = static_cast<int>(structure->node_ids().size());

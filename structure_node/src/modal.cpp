@@ -12,6 +12,9 @@ namespace partita::structure {
 
 Eigen::VectorXd Damping::ratios(const Eigen::VectorXd& omega) const {
   Eigen::VectorXd z(omega.size());
+  if (modal_ratios.size() > 1 && modal_ratios.size() != static_cast<std::size_t>(omega.size()))
+    throw std::invalid_argument(fmt::format("damping: {} modal ratios given for {} modes (give one, or one per mode)",
+                                            modal_ratios.size(), omega.size()));
   for (Eigen::Index i = 0; i < omega.size(); ++i) {
     double modal = 0.0;
     if (modal_ratios.size() == 1) modal = modal_ratios[0];

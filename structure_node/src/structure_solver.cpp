@@ -59,6 +59,8 @@ StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance,
     if (z < 0.0 || z >= 1.0) d.fail("modal", "damping ratios must be in [0, 1)");
   damping.rayleigh_mass = d.get_double("rayleigh_mass", 0.0);
   damping.rayleigh_stiffness = d.get_double("rayleigh_stiffness", 0.0);
+  if (damping.rayleigh_mass < 0) d.fail("rayleigh_mass", "must not be negative");
+  if (damping.rayleigh_stiffness < 0) d.fail("rayleigh_stiffness", "must not be negative");
 
   const CaseNode nm = n.optional_child("newmark");
   nm.reject_unknown_keys({"alpha", "delta"});
@@ -191,7 +193,9 @@ Eigen::VectorXd StructureSolver::dof_initial_velocity() const {
 
 void StructureSolver::compute(const std::string&, const StepInfo& step, const FieldSet& inputs, FieldSet& outputs,
                               Monitors& monitors) {
-  const auto& loads = inputs.get(topics::kStructuralLoads, mesh_id_);
+  // Loads as feedback are absent at step 0: the unloaded reference.
+  const std::vector<double> none(static_cast<std::size_t>(6 * modal_.points.size()), 0.0);
+  const auto& loads = inputs.has(topics::kStructuralLoads, mesh_id_) ? inputs.get(topics::kStructuralLoads, mesh_id_) : none;
   const Eigen::Map<const Eigen::VectorXd> F(loads.data(), static_cast<Eigen::Index>(loads.size()));
   Eigen::VectorXd u, z;
   if (modal_integrator_) {

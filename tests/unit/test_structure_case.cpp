@@ -63,6 +63,17 @@ TEST(StructureCase, BadValuesNameTheirKey) {
     beam: {length: 1.0, EI: [10, 20], stations: [0, 1], GJ: 5, mass: 2, inertia: 0.1, offset: [0, 0, 0]}
 )")).find("key 'nodes.structure.beam.offset': 3 values for 2 stations"),
             std::string::npos);
+  EXPECT_NE(error_of(section("partita_sc_7.yaml", R"(    model: beam
+    modes: 4
+    damping: {modal: [0.01, 0.02]}
+    beam: {length: 1.0, EI: 10, GJ: 5, mass: 2, inertia: 0.1}
+)")).find("2 modal ratios given for 4 modes"),
+            std::string::npos);
+  EXPECT_NE(error_of(section("partita_sc_8.yaml", R"(    model: beam
+    damping: {rayleigh_stiffness: -1.0e-4}
+    beam: {length: 1.0, EI: 10, GJ: 5, mass: 2, inertia: 0.1}
+)")).find("key 'nodes.structure.damping.rayleigh_stiffness': must not be negative"),
+            std::string::npos);
   EXPECT_NE(error_of(section("partita_sc_6.yaml", R"(    model: beam
     solver: direct
     damping: {modal: 0.02}
