@@ -1,10 +1,13 @@
 #include "partita/mesh/grid.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -120,52 +123,305 @@ void check_volumes(const Grid& g, double relative_floor) {
                                          q.max_volume));
 }
 
+const char* face_name(int face) {
+  static const char* names[kFaces] = {"i-min", "i-max", "j-min", "j-max", "k-min", "k-max"};
+  return face >= 0 && face < kFaces ? names[face] : "?";
+}
+
+int face_from_name(const std::string& name) {
+  for (int f = 0; f < kFaces; ++f)
+    if (name == face_name(f)) return f;
+  return -1;
+}
+
 namespace {
-// The points of face f of a block in a canonical order-independent form: sorted.
-std::vector<Eigen::Vector3d> face_points(const Block& b, int f) {
-  std::vector<Eigen::Vector3d> pts;
-  const int fixed = f / 2;
-  const int value = (f % 2 == 0) ? 0 : (fixed == 0 ? b.ni : fixed == 1 ? b.nj : b.nk) - 1;
-  for (int k = 0; k < b.nk; ++k)
-    for (int j = 0; j < b.nj; ++j)
-      for (int i = 0; i < b.ni; ++i)
-        if ((fixed == 0 && i == value) || (fixed == 1 && j == value) || (fixed == 2 && k == value))
-          pts.push_back(b.at(i, j, k));
-  return pts;
+const std::pair<Boundary, const char*> kBoundaryNames[] = {
+    {Boundary::Wall, "wall"},         {Boundary::Lid, "lid"},           {Boundary::Inlet, "inlet"},
+    {Boundary::Outlet, "outlet"},     {Boundary::Symmetry, "symmetry"}, {Boundary::Slip, "slip"},
+    {Boundary::FarField, "far-field"}, {Boundary::Periodic, "periodic"}, {Boundary::Interface, "interface"}};
+}
+
+const char* boundary_name(Boundary b) {
+  for (const auto& [kind, name] : kBoundaryNames)
+    if (kind == b) return name;
+  return "unset";
+}
+
+Boundary boundary_from_name(const std::string& name) {
+  std::string all;
+  for (const auto& [kind, n] : kBoundaryNames) {
+    if (name == n) return kind;
+    all += std::string(all.empty() ? "" : ", ") + n;
+  }
+  throw std::runtime_error(fmt::format("unknown boundary condition '{}' (one of {})", name, all));
+}
+
+std::array<int, 2> face_dims(const Block& b, int face) {
+  const int fixed = face / 2;
+  const int a = fixed == 0 ? 1 : 0, c = fixed == 2 ? 1 : 2;
+  return {b.size(a), b.size(c)};
+}
+
+std::vector<std::size_t> face_point_indices(const Block& b, int face) {
+  const int fixed = face / 2;
+  const int value = (face % 2 == 0) ? 0 : b.size(fixed) - 1;
+  const int a = fixed == 0 ? 1 : 0, c = fixed == 2 ? 1 : 2;
+  std::vector<std::size_t> out;
+  out.reserve(static_cast<std::size_t>(b.size(a)) * static_cast<std::size_t>(b.size(c)));
+  int ijk[3];
+  ijk[fixed] = value;
+  for (int q = 0; q < b.size(c); ++q)
+    for (int p = 0; p < b.size(a); ++p) {
+      ijk[a] = p;
+      ijk[c] = q;
+      out.push_back(b.index(ijk[0], ijk[1], ijk[2]));
+    }
+  return out;
+}
+
+std::size_t Grid::point_count() const {
+  std::size_t n = 0;
+  for (const auto& b : blocks) n += b.points.size();
+  return n;
+}
+
+std::size_t Grid::cell_count() const {
+  std::size_t n = 0;
+  for (const auto& b : blocks) n += b.cell_count();
+  return n;
+}
+
+double default_tolerance(const Grid& g) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (const auto& b : g.blocks)
+    for (const auto& p : b.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  return 1e-9 * (hi - lo).norm();
+}
+
+namespace {
+// Tries the eight in-face orientations mapping face fa of block A onto face fb of block B;
+// returns the point map (empty if none matches).
+std::vector<std::size_t> match_faces(const Block& A, int fa, const Block& B, int fb, double tol) {
+  const auto da = face_dims(A, fa), db = face_dims(B, fb);
+  const auto pa = face_point_indices(A, fa), pb = face_point_indices(B, fb);
+  if (pa.size() != pb.size()) return {};
+  for (int transpose = 0; transpose < 2; ++transpose) {
+    const int n0 = transpose ? db[1] : db[0], n1 = transpose ? db[0] : db[1];
+    if (n0 != da[0] || n1 != da[1]) continue;
+    for (int flip = 0; flip < 4; ++flip) {
+      std::vector<std::size_t> map(pa.size());
+      bool ok = true;
+      for (int q = 0; q < da[1] && ok; ++q)
+        for (int p = 0; p < da[0] && ok; ++p) {
+          const int u = (flip & 1) ? da[0] - 1 - p : p, v = (flip & 2) ? da[1] - 1 - q : q;
+          const int bp = transpose ? v : u, bq = transpose ? u : v;
+          const std::size_t target = pb[static_cast<std::size_t>(bq * db[0] + bp)];
+          const std::size_t source = static_cast<std::size_t>(q * da[0] + p);
+          if ((A.points[pa[source]] - B.points[target]).norm() > tol) ok = false;
+          map[source] = target;
+        }
+      if (ok) return map;
+    }
+  }
+  return {};
 }
 }  // namespace
 
 std::vector<Interface> find_interfaces(const Grid& g, double tol) {
   std::vector<Interface> out;
-  std::vector<std::vector<std::vector<Eigen::Vector3d>>> faces(g.blocks.size());
-  for (std::size_t b = 0; b < g.blocks.size(); ++b)
-    for (int f = 0; f < 6; ++f) {
-      auto pts = face_points(g.blocks[b], f);
-      std::sort(pts.begin(), pts.end(), [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
-        return std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
-      });
-      faces[b].push_back(std::move(pts));
-    }
-  auto matches = [tol](const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& y) {
-    if (x.size() != y.size()) return false;
-    // Sorted lexicographically; matching within tol needs a tolerant pairing: greedy by
-    // nearest remaining point, after a cheap bounding-box test.
-    std::vector<bool> used(y.size(), false);
-    for (const auto& p : x) {
-      bool found = false;
-      for (std::size_t q = 0; q < y.size() && !found; ++q)
-        if (!used[q] && (p - y[q]).norm() <= tol) used[q] = found = true;
-      if (!found) return false;
-    }
-    return true;
-  };
+  std::vector<std::array<bool, kFaces>> taken(g.blocks.size());
+  for (auto& t : taken) t.fill(false);
   for (std::size_t a = 0; a < g.blocks.size(); ++a)
-    for (std::size_t b = a + 1; b < g.blocks.size(); ++b)
-      for (int fa = 0; fa < 6; ++fa)
-        for (int fb = 0; fb < 6; ++fb)
-          if (matches(faces[a][static_cast<std::size_t>(fa)], faces[b][static_cast<std::size_t>(fb)]))
-            out.push_back({static_cast<int>(a), fa, static_cast<int>(b), fb});
+    for (int fa = 0; fa < kFaces; ++fa) {
+      if (taken[a][static_cast<std::size_t>(fa)]) continue;
+      for (std::size_t b = a; b < g.blocks.size(); ++b)
+        for (int fb = (b == a ? fa + 1 : 0); fb < kFaces; ++fb) {
+          if (taken[a][static_cast<std::size_t>(fa)] || taken[b][static_cast<std::size_t>(fb)]) continue;
+          auto map = match_faces(g.blocks[a], fa, g.blocks[b], fb, tol);
+          if (map.empty()) continue;
+          out.push_back({static_cast<int>(a), fa, static_cast<int>(b), fb, std::move(map)});
+          taken[a][static_cast<std::size_t>(fa)] = taken[b][static_cast<std::size_t>(fb)] = true;
+        }
+    }
   return out;
 }
+
+void check_interfaces(const Grid& g, double tol) {
+  for (const auto& itf : g.interfaces) {
+    const auto& A = g.blocks[static_cast<std::size_t>(itf.a)];
+    const auto& B = g.blocks[static_cast<std::size_t>(itf.b)];
+    const auto pa = face_point_indices(A, itf.face_a);
+    for (std::size_t p = 0; p < pa.size(); ++p) {
+      const double gap = (A.points[pa[p]] - B.points[itf.map[p]]).norm();
+      if (!(gap <= tol))
+        throw std::runtime_error(fmt::format(
+            "interface block {} {} / block {} {}: face point {} is {:.3g} away from its partner (tolerance {:.3g})",
+            itf.a + 1, face_name(itf.face_a), itf.b + 1, face_name(itf.face_b), p + 1, gap, tol));
+    }
+  }
+}
+
+void check_conditions(const Grid& g) {
+  for (std::size_t b = 0; b < g.blocks.size(); ++b)
+    for (int f = 0; f < kFaces; ++f) {
+      const auto& c = g.blocks[b].faces[static_cast<std::size_t>(f)];
+      if (c.kind == Boundary::Unset)
+        throw std::runtime_error(fmt::format("block {} ({}) face {} has no boundary condition and no partner face",
+                                             b + 1, g.blocks[b].name, face_name(f)));
+      if (c.kind == Boundary::Interface) {
+        const bool joined = std::any_of(g.interfaces.begin(), g.interfaces.end(), [&](const Interface& i) {
+          return (i.a == static_cast<int>(b) && i.face_a == f) || (i.b == static_cast<int>(b) && i.face_b == f);
+        });
+        if (!joined)
+          throw std::runtime_error(fmt::format("block {} ({}) face {} is marked interface but coincides with no other face",
+                                               b + 1, g.blocks[b].name, face_name(f)));
+      }
+      if ((c.kind == Boundary::Wall) && c.patch.empty())
+        throw std::runtime_error(fmt::format("block {} face {}: a wall needs a patch name", b + 1, face_name(f)));
+    }
+}
+
+void write_plot3d_block(const Block& block, const std::string& path, Plot3dFormat format) {
+  // A single-grid file is a whole-grid file without the block count.
+  const std::string tmp = path + ".tmp";
+  write_plot3d(Grid{{block}, {}}, tmp, format);
+  std::ifstream in(tmp, std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::filesystem::remove(tmp);
+  std::size_t skip = 0;
+  if (format == Plot3dFormat::Binary) {
+    skip = sizeof(std::int32_t);
+  } else {
+    skip = all.find('\n') + 1;
+  }
+  std::ofstream out(path, std::ios::binary);
+  out.write(all.data() + skip, static_cast<std::streamsize>(all.size() - skip));
+  if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+Block read_plot3d_block(const std::string& path, Plot3dFormat format) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open Plot3D block", path));
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string tmp = path + ".whole.tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (format == Plot3dFormat::Binary) {
+      const std::int32_t one = 1;
+      out.write(reinterpret_cast<const char*>(&one), sizeof one);
+    } else {
+      out << "1\n";
+    }
+    out << all;
+  }
+  try {
+    Grid g = read_plot3d(tmp, format);
+    std::filesystem::remove(tmp);
+    return g.blocks[0];
+  } catch (const std::exception& e) {
+    std::filesystem::remove(tmp);
+    std::string what = e.what();
+    const auto at = what.find(tmp);
+    if (at != std::string::npos) what.replace(at, tmp.size(), path);
+    throw std::runtime_error(what);
+  }
+}
+
+void write_connectivity(const Grid& g, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  f << "# Partita multi-block connectivity and boundary conditions (docs/mesh.md)\nblocks:\n";
+  for (const auto& b : g.blocks) {
+    f << "  - name: " << (b.name.empty() ? "block" : b.name) << "\n    dims: [" << b.ni << ", " << b.nj << ", " << b.nk
+      << "]\n    faces: {";
+    for (int face = 0; face < kFaces; ++face) {
+      const auto& c = b.faces[static_cast<std::size_t>(face)];
+      f << (face ? ", " : "") << face_name(face) << ": " << boundary_name(c.kind)
+        << (c.patch.empty() ? "" : ":" + c.patch);
+    }
+    f << "}\n";
+  }
+  f << "interfaces:\n";
+  for (const auto& i : g.interfaces)
+    f << "  - {a: " << i.a + 1 << ", face_a: " << face_name(i.face_a) << ", b: " << i.b + 1
+      << ", face_b: " << face_name(i.face_b) << "}\n";
+  if (g.interfaces.empty()) f << "  []\n";
+  if (!f) throw std::runtime_error(fmt::format("{}: write failed", path));
+}
+
+void read_connectivity(Grid& g, const std::string& path, double tol) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  }
+  auto fail = [&path](const YAML::Node& at, const std::string& what) {
+    throw std::runtime_error(fmt::format("{}:{}: {}", path, at.Mark().line + 1, what));
+  };
+  const YAML::Node blocks = root["blocks"];
+  if (!blocks || !blocks.IsSequence()) fail(root, "key 'blocks' (a list, one entry per block) is missing");
+  if (blocks.size() != g.blocks.size())
+    fail(blocks, fmt::format("'blocks' lists {} blocks, the grid has {}", blocks.size(), g.blocks.size()));
+  for (std::size_t b = 0; b < g.blocks.size(); ++b) {
+    const YAML::Node n = blocks[b];
+    auto& blk = g.blocks[b];
+    blk.name = n["name"] ? n["name"].as<std::string>() : fmt::format("block-{}", b + 1);
+    if (n["dims"]) {
+      const auto d = n["dims"].as<std::vector<int>>();
+      if (d.size() != 3 || d[0] != blk.ni || d[1] != blk.nj || d[2] != blk.nk)
+        fail(n["dims"], fmt::format("blocks[{}].dims does not match the grid's {} x {} x {}", b + 1, blk.ni, blk.nj, blk.nk));
+    }
+    const YAML::Node faces = n["faces"];
+    if (!faces || !faces.IsMap()) fail(n, fmt::format("blocks[{}].faces (a mapping of face to condition) is missing", b + 1));
+    for (const auto& kv : faces) {
+      const std::string fname = kv.first.as<std::string>();
+      const int face = face_from_name(fname);
+      if (face < 0) fail(kv.first, fmt::format("blocks[{}].faces: '{}' is not a face (i-min ... k-max)", b + 1, fname));
+      std::string value = kv.second.as<std::string>();
+      std::string patch;
+      if (const auto colon = value.find(':'); colon != std::string::npos) {
+        patch = value.substr(colon + 1);
+        value = value.substr(0, colon);
+      }
+      try {
+        blk.faces[static_cast<std::size_t>(face)] = {boundary_from_name(value), patch};
+      } catch (const std::exception& e) {
+        fail(kv.second, fmt::format("blocks[{}].faces.{}: {}", b + 1, fname, e.what()));
+      }
+    }
+  }
+  g.interfaces.clear();
+  const YAML::Node list = root["interfaces"];
+  if (list && list.IsSequence() && list.size() > 0) {
+    for (const auto& n : list) {
+      const int a = n["a"].as<int>() - 1, b = n["b"].as<int>() - 1;
+      const int fa = face_from_name(n["face_a"].as<std::string>()), fb = face_from_name(n["face_b"].as<std::string>());
+      const int nb = static_cast<int>(g.blocks.size());
+      if (a < 0 || a >= nb || b < 0 || b >= nb || fa < 0 || fb < 0) fail(n, "interface names a block or face that does not exist");
+      auto map = match_faces(g.blocks[static_cast<std::size_t>(a)], fa, g.blocks[static_cast<std::size_t>(b)], fb, tol);
+      if (map.empty())
+        fail(n, fmt::format("block {} {} and block {} {} are declared joined but their points do not coincide", a + 1,
+                            face_name(fa), b + 1, face_name(fb)));
+      g.interfaces.push_back({a, fa, b, fb, std::move(map)});
+    }
+  } else {
+    g.interfaces = find_interfaces(g, tol);
+  }
+  for (const auto& i : g.interfaces) {
+    g.blocks[static_cast<std::size_t>(i.a)].faces[static_cast<std::size_t>(i.face_a)] = {Boundary::Interface, ""};
+    g.blocks[static_cast<std::size_t>(i.b)].faces[static_cast<std::size_t>(i.face_b)] = {Boundary::Interface, ""};
+  }
+  try {
+    check_conditions(g);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
 
 }  // namespace partita::mesh

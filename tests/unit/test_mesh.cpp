@@ -11,7 +11,7 @@ namespace partita::mesh {
 namespace {
 
 Block box(int ni, int nj, int nk, double x0, double x1) {
-  Block b{ni, nj, nk, {}};
+  Block b{ni, nj, nk, {}, {}, {}};
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nj; ++j)
       for (int i = 0; i < ni; ++i) {
@@ -24,7 +24,7 @@ Block box(int ni, int nj, int nk, double x0, double x1) {
 std::string temp(const std::string& name) { return (std::filesystem::temp_directory_path() / name).string(); }
 
 TEST(Grid, CellVolumesSumToTheBoxVolume) {
-  Grid g{{box(7, 5, 4, 0.0, 3.0)}};
+  Grid g{{box(7, 5, 4, 0.0, 3.0)}, {}};
   double total = 0;
   const auto& b = g.blocks[0];
   for (int k = 0; k + 1 < b.nk; ++k)
@@ -35,7 +35,7 @@ TEST(Grid, CellVolumesSumToTheBoxVolume) {
 }
 
 TEST(Grid, Plot3dRoundTripIsExact) {
-  Grid g{{box(4, 3, 2, 0.0, 1.0), box(3, 3, 3, 1.0, 1.7)}};
+  Grid g{{box(4, 3, 2, 0.0, 1.0), box(3, 3, 3, 1.0, 1.7)}, {}};
   g.blocks[1].points[5] += Eigen::Vector3d(1e-17, 1.0 / 3.0, -2e-300);
   for (auto format : {Plot3dFormat::Ascii, Plot3dFormat::Binary}) {
     const std::string path = temp(format == Plot3dFormat::Ascii ? "partita_grid.x.txt" : "partita_grid.x");
@@ -66,7 +66,7 @@ TEST(Grid, MalformedPlot3dFilesGiveClearErrors) {
   expect(a, Plot3dFormat::Ascii, "block 1: dimensions 2 x 1 x 2");
   std::ofstream(a) << "1\n2 2 2\n0 1 0 1 0 1 0 nan\n";
   expect(a, Plot3dFormat::Ascii, "has text at point 8");
-  Grid g{{box(3, 3, 3, 0, 1)}};
+  Grid g{{box(3, 3, 3, 0, 1)}, {}};
   const std::string b = temp("partita_bad.x");
   g.blocks[0].points[4].y() = std::nan("");
   write_plot3d(g, b, Plot3dFormat::Binary);
@@ -79,7 +79,7 @@ TEST(Grid, MalformedPlot3dFilesGiveClearErrors) {
 }
 
 TEST(Grid, AnInvertedCellIsNamed) {
-  Grid g{{box(4, 4, 4, 0, 1), box(5, 4, 3, 1, 2)}};
+  Grid g{{box(4, 4, 4, 0, 1), box(5, 4, 3, 1, 2)}, {}};
   for (int k = 0; k < 3; ++k)  // push the i = 2 plane of block 2 beyond i = 3: those cells turn inside out
     for (int j = 0; j < 4; ++j) g.blocks[1].at(2, j, k).x() = g.blocks[1].at(3, j, k).x() + 0.1;
   try {
@@ -93,10 +93,10 @@ TEST(Grid, AnInvertedCellIsNamed) {
 }
 
 TEST(Grid, PointMatchedInterfacesAreFound) {
-  Grid g{{box(5, 4, 3, 0.0, 1.0)}};
+  Grid g{{box(5, 4, 3, 0.0, 1.0)}, {}};
   // A second block continuing the first in i (same j, k distribution): its i-min face is
   // the first block's i-max face.
-  Block second{3, 4, 3, {}};
+  Block second{3, 4, 3, {}, {}, {}};
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 3; ++i) second.points.push_back(g.blocks[0].at(4, j, k) + Eigen::Vector3d(0.5 * i, 0, 0));

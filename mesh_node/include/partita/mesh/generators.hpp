@@ -1,0 +1,80 @@
+#pragma once
+// Grid generators for the project's cases. Each checks its own output (positive cell
+// volumes, point-matched interfaces found, every face with a condition) before returning.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "partita/mesh/grid.hpp"
+
+namespace partita {
+class CaseNode;
+}
+
+namespace partita::mesh {
+
+// Point distributions on [0, 1], n points.
+std::vector<double> uniform_distribution(int n);
+// Clustered at both ends: 0.5 (1 + tanh(delta (eta - 1/2)) / tanh(delta / 2)); delta = 0 is uniform.
+std::vector<double> two_sided_tanh(int n, double delta);
+// Geometric growth from `first` (fraction of the length) at s = 0.
+std::vector<double> geometric_distribution(int n, double first);
+
+// Box / cavity / channel: lengths along x, y, z from `origin`, points per axis, two-sided
+// tanh clustering per axis, an optional skew (x += y tan(skew)) for non-orthogonal grids,
+// and a split into blocks per axis (points shared on the cuts, which become interfaces).
+struct BoxSpec {
+  std::array<double, 3> origin{0, 0, 0}, lengths{1, 1, 1};
+  std::array<int, 3> points{17, 17, 2};
+  std::array<double, 3> clustering{0, 0, 0};
+  double skew_degrees = 0.0;
+  std::array<int, 3> blocks{1, 1, 1};
+  std::array<FaceCondition, kFaces> faces{};  // conditions of the outer box faces
+};
+Grid box_grid(const BoxSpec& spec);
+
+// Circular-cylinder O-grid, one layer of cells thick in z (2-D cases) or more: i around
+// (clockwise, so that i, j, k is right-handed), j radially out with geometric growth
+// from `first_spacing`, k along z; split into `blocks` sectors. Wall patch "cylinder".
+struct CylinderSpec {
+  double radius = 0.5, outer_radius = 15.0, depth = 0.1;
+  std::array<double, 2> centre{0, 0};
+  int around = 129, radial = 65, span = 2, blocks = 4;
+  double first_spacing = 0.005;  // absolute
+};
+Grid cylinder_o_grid(const CylinderSpec& spec);
+
+// Thin swept wing with a wall-mounted root (y = 0): an O-H grid, eight blocks
+// {upper, lower} x {near, far} x {wing span, beyond the tip}. Near the wing the grid is an
+// O around the section; beyond the tip the grid surfaces continue with the section
+// thickness pinched to zero (an elliptic pinch over the last `tip_pinch` of the span), so
+// the wall patches "upper" and "lower" are structured chordwise x spanwise.
+struct WingSpec {
+  double root_chord = 0.5587, tip_chord = 0.3682, semispan = 0.762;
+  double quarter_chord_sweep_degrees = 45.0;
+  // Half-thickness ordinates z/c against x/c (symmetric section), from x/c = 0 to 1.
+  std::vector<double> section_x, section_z;
+  int chord_points = 25;    // per surface, leading to trailing edge
+  int near_points = 13;     // radial points of the near (O) blocks
+  int far_points = 9;       // radial points of the far blocks (sharing one with near)
+  int span_points = 17;     // root to tip
+  int beyond_points = 7;    // tip to the outer spanwise boundary (sharing one)
+  double first_spacing = 0.002;   // wall-normal first spacing / root chord
+  double far_field = 10.0;        // outer radius / root chord
+  double span_extent = 2.0;       // outer spanwise boundary / semispan
+  double span_clustering = 2.0;   // tanh clustering towards the tip
+  double tip_pinch = 0.02;        // fraction of the semispan over which the thickness pinches to 0
+};
+// NACA 65A004 ordinates (AGARD-R-765), trailing edge closed.
+void naca65a004(std::vector<double>& x, std::vector<double>& z);
+Grid swept_wing_grid(const WingSpec& spec);
+
+// Verifies a generated grid: conditions, interfaces, positive volumes (throws naming
+// block and cell).
+void check_generated(const Grid& grid, const std::string& generator);
+
+// A grid from a case-file section `grid:` — {generator: box|cylinder|wing, ...} or
+// {plot3d: FILE, format: binary|ascii, connectivity: FILE}; docs/case-file.md.
+Grid grid_from_case(const CaseNode& section);
+
+}  // namespace partita::mesh

@@ -1,0 +1,406 @@
+#include "partita/mesh/generators.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include "partita/coupling/case_file.hpp"
+
+namespace partita::mesh {
+
+std::vector<double> uniform_distribution(int n) {
+  std::vector<double> s(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) s[static_cast<std::size_t>(i)] = static_cast<double>(i) / (n - 1);
+  return s;
+}
+
+std::vector<double> two_sided_tanh(int n, double delta) {
+  if (delta <= 0) return uniform_distribution(n);
+  auto s = uniform_distribution(n);
+  for (auto& v : s) v = 0.5 * (1.0 + std::tanh(delta * (v - 0.5)) / std::tanh(0.5 * delta));
+  s.front() = 0.0;
+  s.back() = 1.0;
+  return s;
+}
+
+std::vector<double> geometric_distribution(int n, double first) {
+  const int intervals = n - 1;
+  if (!(first > 0) || first * intervals >= 1.0) return uniform_distribution(n);
+  // Solve first * (r^m - 1) / (r - 1) = 1 for the growth ratio r > 1 by bisection.
+  double lo = 1.0 + 1e-12, hi = 10.0;
+  auto total = [&](double r) { return first * (std::pow(r, intervals) - 1.0) / (r - 1.0); };
+  while (total(hi) < 1.0) hi *= 2.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (total(mid) < 1.0 ? lo : hi) = mid;
+  }
+  const double r = 0.5 * (lo + hi);
+  std::vector<double> s(static_cast<std::size_t>(n), 0.0);
+  double h = first;
+  for (int i = 1; i < n; ++i, h *= r) s[static_cast<std::size_t>(i)] = s[static_cast<std::size_t>(i - 1)] + h;
+  for (auto& v : s) v /= s.back();
+  return s;
+}
+
+void check_generated(const Grid& g, const std::string& generator) {
+  try {
+    check_conditions(g);
+    check_interfaces(g, default_tolerance(g));
+    check_volumes(g);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{} grid generator produced a bad grid: {}", generator, e.what()));
+  }
+}
+
+namespace {
+// Splits n points into `parts` blocks sharing the cut points; returns the start indices.
+std::vector<int> split_points(int n, int parts, const char* axis) {
+  if (parts < 1 || (n - 1) < parts)
+    throw std::runtime_error(fmt::format("cannot split {} points along {} into {} blocks", n, axis, parts));
+  std::vector<int> starts;
+  for (int p = 0; p <= parts; ++p) starts.push_back(static_cast<int>(std::lround(static_cast<double>(p) * (n - 1) / parts)));
+  return starts;
+}
+
+// Marks every face found joined to another as an interface.
+void attach_interfaces(Grid& g) {
+  g.interfaces = find_interfaces(g, default_tolerance(g));
+  // Generated partners differ by round-off (sin(pi) != 0); make them identical.
+  for (const auto& i : g.interfaces) {
+    const auto pa = face_point_indices(g.blocks[static_cast<std::size_t>(i.a)], i.face_a);
+    for (std::size_t p = 0; p < pa.size(); ++p)
+      g.blocks[static_cast<std::size_t>(i.b)].points[i.map[p]] = g.blocks[static_cast<std::size_t>(i.a)].points[pa[p]];
+  }
+  for (const auto& i : g.interfaces) {
+    g.blocks[static_cast<std::size_t>(i.a)].faces[static_cast<std::size_t>(i.face_a)] = {Boundary::Interface, ""};
+    g.blocks[static_cast<std::size_t>(i.b)].faces[static_cast<std::size_t>(i.face_b)] = {Boundary::Interface, ""};
+  }
+}
+
+// Monotone piecewise-cubic (Fritsch–Carlson) interpolation of y(x) at xq.
+double pchip(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+  const std::size_t n = x.size();
+  if (xq <= x.front()) return y.front();
+  if (xq >= x.back()) return y.back();
+  const std::size_t k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), xq) - x.begin()) - 1;
+  auto slope = [&](std::size_t i) { return (y[i + 1] - y[i]) / (x[i + 1] - x[i]); };
+  auto deriv = [&](std::size_t i) {
+    if (i == 0) return slope(0);
+    if (i == n - 1) return slope(n - 2);
+    const double a = slope(i - 1), b = slope(i);
+    if (a * b <= 0) return 0.0;
+    const double w1 = 2 * (x[i + 1] - x[i]) + (x[i] - x[i - 1]), w2 = (x[i + 1] - x[i]) + 2 * (x[i] - x[i - 1]);
+    return (w1 + w2) / (w1 / a + w2 / b);
+  };
+  const double h = x[k + 1] - x[k], t = (xq - x[k]) / h;
+  const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t), h01 = t * t * (3 - 2 * t),
+               h11 = t * t * (t - 1);
+  return h00 * y[k] + h10 * h * deriv(k) + h01 * y[k + 1] + h11 * h * deriv(k + 1);
+}
+}  // namespace
+
+Grid box_grid(const BoxSpec& s) {
+  std::array<std::vector<double>, 3> dist;
+  for (int a = 0; a < 3; ++a) {
+    if (s.points[static_cast<std::size_t>(a)] < 2) throw std::runtime_error("box grid: at least 2 points per axis");
+    if (!(s.lengths[static_cast<std::size_t>(a)] > 0)) throw std::runtime_error("box grid: lengths must be positive");
+    dist[static_cast<std::size_t>(a)] = two_sided_tanh(s.points[static_cast<std::size_t>(a)], s.clustering[static_cast<std::size_t>(a)]);
+  }
+  const double shear = std::tan(s.skew_degrees * M_PI / 180.0);
+  const auto si = split_points(s.points[0], s.blocks[0], "i"), sj = split_points(s.points[1], s.blocks[1], "j"),
+             sk = split_points(s.points[2], s.blocks[2], "k");
+  Grid g;
+  for (int bk = 0; bk < s.blocks[2]; ++bk)
+    for (int bj = 0; bj < s.blocks[1]; ++bj)
+      for (int bi = 0; bi < s.blocks[0]; ++bi) {
+        Block b;
+        b.name = fmt::format("box-{}-{}-{}", bi + 1, bj + 1, bk + 1);
+        const int i0 = si[static_cast<std::size_t>(bi)], j0 = sj[static_cast<std::size_t>(bj)], k0 = sk[static_cast<std::size_t>(bk)];
+        b.ni = si[static_cast<std::size_t>(bi) + 1] - i0 + 1;
+        b.nj = sj[static_cast<std::size_t>(bj) + 1] - j0 + 1;
+        b.nk = sk[static_cast<std::size_t>(bk) + 1] - k0 + 1;
+        for (int k = 0; k < b.nk; ++k)
+          for (int j = 0; j < b.nj; ++j)
+            for (int i = 0; i < b.ni; ++i) {
+              const double y = s.origin[1] + s.lengths[1] * dist[1][static_cast<std::size_t>(j0 + j)];
+              b.points.emplace_back(s.origin[0] + s.lengths[0] * dist[0][static_cast<std::size_t>(i0 + i)] + (y - s.origin[1]) * shear,
+                                    y, s.origin[2] + s.lengths[2] * dist[2][static_cast<std::size_t>(k0 + k)]);
+            }
+        const std::array<bool, kFaces> outer = {bi == 0, bi == s.blocks[0] - 1, bj == 0,
+                                                bj == s.blocks[1] - 1, bk == 0, bk == s.blocks[2] - 1};
+        for (int f = 0; f < kFaces; ++f)
+          if (outer[static_cast<std::size_t>(f)]) b.faces[static_cast<std::size_t>(f)] = s.faces[static_cast<std::size_t>(f)];
+        g.blocks.push_back(std::move(b));
+      }
+  attach_interfaces(g);
+  // A wall patch split over several blocks gets one patch per block face.
+  std::map<std::string, int> uses;
+  for (const auto& b : g.blocks)
+    for (const auto& f : b.faces)
+      if (f.kind == Boundary::Wall) ++uses[f.patch];
+  for (auto& b : g.blocks)
+    for (auto& f : b.faces)
+      if (f.kind == Boundary::Wall && uses[f.patch] > 1) f.patch += "-" + b.name.substr(4);
+  check_generated(g, "box");
+  return g;
+}
+
+Grid cylinder_o_grid(const CylinderSpec& s) {
+  if (!(s.radius > 0 && s.outer_radius > s.radius && s.depth > 0))
+    throw std::runtime_error("cylinder grid: need 0 < radius < outer_radius and depth > 0");
+  if (s.around < 4 * s.blocks || s.radial < 3 || s.span < 2 || s.blocks < 2)
+    throw std::runtime_error("cylinder grid: too few points (around >= 4 x blocks, radial >= 3, span >= 2, blocks >= 2)");
+  const auto radial = geometric_distribution(s.radial, s.first_spacing / (s.outer_radius - s.radius));
+  const auto starts = split_points(s.around, s.blocks, "around");
+  Grid g;
+  for (int b = 0; b < s.blocks; ++b) {
+    Block blk;
+    blk.name = fmt::format("cylinder-{}", b + 1);
+    const int i0 = starts[static_cast<std::size_t>(b)];
+    blk.ni = starts[static_cast<std::size_t>(b) + 1] - i0 + 1;
+    blk.nj = s.radial;
+    blk.nk = s.span;
+    for (int k = 0; k < blk.nk; ++k)
+      for (int j = 0; j < blk.nj; ++j)
+        for (int i = 0; i < blk.ni; ++i) {
+          const int ig = (i0 + i) % (s.around - 1);  // the last point closes the ring exactly
+          const double theta = -2.0 * M_PI * ig / (s.around - 1);
+          const double r = s.radius + (s.outer_radius - s.radius) * radial[static_cast<std::size_t>(j)];
+          blk.points.emplace_back(s.centre[0] + r * std::cos(theta), s.centre[1] + r * std::sin(theta),
+                                  s.depth * k / (s.span - 1));
+        }
+    blk.faces[2] = {Boundary::Wall, fmt::format("cylinder-{}", b + 1)};
+    blk.faces[3] = {Boundary::FarField, ""};
+    blk.faces[4] = {Boundary::Symmetry, ""};
+    blk.faces[5] = {Boundary::Symmetry, ""};
+    g.blocks.push_back(std::move(blk));
+  }
+  attach_interfaces(g);
+  check_generated(g, "cylinder");
+  return g;
+}
+
+void naca65a004(std::vector<double>& x, std::vector<double>& z) {
+  x = {0.0, 0.005, 0.0075, 0.0125, 0.025, 0.05, 0.075, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40,
+       0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00};
+  z = {0.0,     0.00304, 0.00368, 0.00469, 0.00647, 0.00875, 0.01059, 0.01213, 0.01459,
+       0.01645, 0.01788, 0.01892, 0.01962, 0.01997, 0.01996, 0.01954, 0.01868, 0.01743,
+       0.01586, 0.01402, 0.01195, 0.00967, 0.00729, 0.00490, 0.00250, 0.0};  // TE 0.00009 closed to 0
+}
+
+Grid swept_wing_grid(const WingSpec& s) {
+  if (!(s.root_chord > 0 && s.tip_chord > 0 && s.semispan > 0)) throw std::runtime_error("wing grid: chords and semispan must be positive");
+  if (s.chord_points < 5 || s.near_points < 3 || s.far_points < 2 || s.span_points < 4 || s.beyond_points < 2)
+    throw std::runtime_error("wing grid: too few points (chord >= 5, near >= 3, far >= 2, span >= 4, beyond >= 2)");
+  if (!(s.far_field > 1.0 && s.span_extent > 1.0 && s.tip_pinch > 0 && s.tip_pinch < 0.5))
+    throw std::runtime_error("wing grid: need far_field > 1, span_extent > 1 and 0 < tip_pinch < 0.5");
+  std::vector<double> sx = s.section_x, sz = s.section_z;
+  if (sx.empty()) naca65a004(sx, sz);
+  if (sx.size() != sz.size() || sx.size() < 3 || sx.front() != 0.0 || sx.back() != 1.0 ||
+      !std::is_sorted(sx.begin(), sx.end()))
+    throw std::runtime_error("wing grid: section ordinates need increasing x/c from 0 to 1, one z/c per x/c");
+  // Interpolate in u = sqrt(x/c): the round leading edge (z ~ sqrt(x)) becomes smooth there.
+  std::vector<double> su(sx.size());
+  for (std::size_t i = 0; i < sx.size(); ++i) su[i] = std::sqrt(sx[i]);
+  const double tan_le = (0.25 * s.root_chord + s.semispan * std::tan(s.quarter_chord_sweep_degrees * M_PI / 180.0) -
+                         0.25 * s.tip_chord) / s.semispan;
+
+  // Chordwise: cosine clustering at both edges. Radial: geometric from the wall.
+  std::vector<double> xi(static_cast<std::size_t>(s.chord_points));
+  for (int i = 0; i < s.chord_points; ++i) xi[static_cast<std::size_t>(i)] = 0.5 * (1.0 - std::cos(M_PI * i / (s.chord_points - 1)));
+  const int radial_points = s.near_points + s.far_points - 1;
+  const double radius = s.far_field * s.root_chord;
+  const auto radial = geometric_distribution(radial_points, s.first_spacing * s.root_chord / radius);
+  // Spanwise: clustered towards the tip; beyond it geometric growth continuing the tip spacing.
+  std::vector<double> span(static_cast<std::size_t>(s.span_points));
+  for (int k = 0; k < s.span_points; ++k)
+    span[static_cast<std::size_t>(k)] = s.semispan * std::tanh(s.span_clustering * k / (s.span_points - 1)) / std::tanh(s.span_clustering);
+  if (s.span_clustering <= 0) span = uniform_distribution(s.span_points), std::for_each(span.begin(), span.end(), [&](double& v) { v *= s.semispan; });
+  const double tip_spacing = span.back() - span[span.size() - 2];
+  const double beyond_length = (s.span_extent - 1.0) * s.semispan;
+  const auto beyond = geometric_distribution(s.beyond_points, std::min(tip_spacing / beyond_length, 0.5 / (s.beyond_points - 1)));
+  std::vector<double> stations = span;
+  for (int k = 1; k < s.beyond_points; ++k) stations.push_back(s.semispan + beyond_length * beyond[static_cast<std::size_t>(k)]);
+  const double pinch_start = s.semispan * (1.0 - s.tip_pinch);
+  if (std::count_if(span.begin(), span.end(), [&](double y) { return y > pinch_start; }) < 2)
+    throw std::runtime_error(fmt::format("wing grid: fewer than two spanwise stations in the tip pinch (last {:.3g} m of the span); "
+                                         "raise span_points, span_clustering or tip_pinch", s.semispan - pinch_start));
+
+  // Point (side, i along that side from the leading edge, radial j, station k). Side 0 is
+  // upper, 1 lower; both sides share the leading- and trailing-edge lines.
+  auto point = [&](int side, int i, int j, int k) -> Eigen::Vector3d {
+    const double y = stations[static_cast<std::size_t>(k)];
+    const double ys = std::min(y, s.semispan);
+    const double chord = s.root_chord + (s.tip_chord - s.root_chord) * ys / s.semispan;
+    const double x_le = tan_le * ys;
+    double pinch = 1.0;
+    if (y >= s.semispan) pinch = 0.0;
+    else if (y > pinch_start) pinch = std::sqrt(std::max(0.0, 1.0 - std::pow((y - pinch_start) / (s.semispan - pinch_start), 2)));
+    const double x = xi[static_cast<std::size_t>(i)];
+    const double half = pinch * chord * pchip(su, sz, std::sqrt(x));
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d wall(x_le + chord * x, y, sign * half);
+    const double phi = sign * M_PI * (1.0 - x);
+    const Eigen::Vector3d outer(x_le + 0.5 * chord + radius * std::cos(phi), y, radius * std::sin(phi));
+    // Grid lines leave the wall along the normal of the unpinched section (so the thin
+    // sheet beyond the tip still fans out around its edges) and bend into the straight
+    // line to the outer boundary: P(t) = W + t [(1 - b) L n + b (Q - W)], b = 1 - (1 - t)^8.
+    // With u = sqrt(x/c): n ~ (-dz/du, 2u) on the upper side; (1, 0) at the trailing edge.
+    const double u = std::sqrt(x), du = 1e-6;
+    const double slope = (pchip(su, sz, std::min(1.0, u + du)) - pchip(su, sz, std::max(0.0, u - du))) /
+                         (std::min(1.0, u + du) - std::max(0.0, u - du));
+    Eigen::Vector3d normal(-slope, 0.0, sign * 2.0 * u);
+    if (i == s.chord_points - 1) normal = Eigen::Vector3d::UnitX();
+    normal.normalize();
+    const double t = radial[static_cast<std::size_t>(j)], length = (outer - wall).norm();
+    const double b = 1.0 - std::pow(1.0 - t, 8);
+    return wall + t * ((1.0 - b) * length * normal + b * (outer - wall));
+  };
+  Grid g;
+  const int nk_wing = s.span_points, nk_all = static_cast<int>(stations.size());
+  for (int side = 0; side < 2; ++side)
+    for (int radial_part = 0; radial_part < 2; ++radial_part)
+      for (int span_part = 0; span_part < 2; ++span_part) {
+        Block b;
+        b.name = fmt::format("{}-{}-{}", side == 0 ? "upper" : "lower", radial_part == 0 ? "near" : "far",
+                             span_part == 0 ? "wing" : "beyond");
+        const int j0 = radial_part == 0 ? 0 : s.near_points - 1, j1 = radial_part == 0 ? s.near_points - 1 : radial_points - 1;
+        const int k0 = span_part == 0 ? 0 : nk_wing - 1, k1 = span_part == 0 ? nk_wing - 1 : nk_all - 1;
+        b.ni = s.chord_points;
+        b.nj = j1 - j0 + 1;
+        b.nk = k1 - k0 + 1;
+        // i runs so that (i, j, k) is right-handed: upper surface trailing to leading edge,
+        // lower surface leading to trailing edge.
+        for (int k = k0; k <= k1; ++k)
+          for (int j = j0; j <= j1; ++j)
+            for (int i = 0; i < s.chord_points; ++i)
+              b.points.push_back(point(side, side == 0 ? s.chord_points - 1 - i : i, j, k));
+        if (radial_part == 1) b.faces[3] = {Boundary::FarField, ""};
+        if (radial_part == 0 && span_part == 0) b.faces[2] = {Boundary::Wall, side == 0 ? "upper" : "lower"};
+        if (span_part == 0) b.faces[4] = {Boundary::Symmetry, ""};  // the wall the wing is mounted on
+        if (span_part == 1) b.faces[5] = {Boundary::FarField, ""};
+        g.blocks.push_back(std::move(b));
+      }
+  attach_interfaces(g);
+  check_generated(g, "wing");
+  return g;
+}
+
+namespace {
+std::array<FaceCondition, kFaces> read_faces(const CaseNode& n) {
+  std::array<FaceCondition, kFaces> faces{};
+  if (!n.has("faces")) return faces;
+  const CaseNode f = n.child("faces");
+  for (const auto& key : f.keys()) {
+    const int face = face_from_name(key);
+    if (face < 0) f.fail(key, "not a face (i-min, i-max, j-min, j-max, k-min, k-max)");
+    std::string value = f.get_string(key), patch;
+    if (const auto colon = value.find(':'); colon != std::string::npos) {
+      patch = value.substr(colon + 1);
+      value = value.substr(0, colon);
+    }
+    try {
+      faces[static_cast<std::size_t>(face)] = {boundary_from_name(value), patch};
+    } catch (const std::exception& e) {
+      f.fail(key, e.what());
+    }
+    if (faces[static_cast<std::size_t>(face)].kind == Boundary::Wall && patch.empty())
+      f.fail(key, "a wall needs a patch name: wall:<name>");
+  }
+  return faces;
+}
+
+template <std::size_t N, typename T>
+std::array<T, N> fixed_list(const CaseNode& n, const std::string& key, std::array<T, N> fallback) {
+  if (!n.has(key)) return fallback;
+  const auto v = n.get_double_list(key);
+  if (v.size() != N) n.fail(key, fmt::format("needs {} values", N));
+  std::array<T, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i] = static_cast<T>(v[i]);
+    if constexpr (std::is_integral_v<T>)
+      if (static_cast<double>(out[i]) != v[i]) n.fail(key, "needs whole numbers");
+  }
+  return out;
+}
+}  // namespace
+
+Grid grid_from_case(const CaseNode& n) {
+  try {
+    if (n.has("plot3d")) {
+      n.reject_unknown_keys({"plot3d", "format", "connectivity"});
+      const auto format = n.get_choice("format", {"binary", "ascii"}, "binary") == "binary" ? Plot3dFormat::Binary
+                                                                                           : Plot3dFormat::Ascii;
+      const auto dir = std::filesystem::path(n.file()).parent_path();
+      auto resolve = [&](const std::string& f) { return std::filesystem::path(f).is_absolute() ? f : (dir / f).string(); };
+      Grid g = read_plot3d(resolve(n.get_string("plot3d")), format);
+      if (!n.has("connectivity")) n.fail("connectivity", "a Plot3D grid needs its connectivity/boundary file");
+      read_connectivity(g, resolve(n.get_string("connectivity")), default_tolerance(g));
+      check_volumes(g);
+      return g;
+    }
+    const std::string kind = n.get_choice("generator", {"box", "cylinder", "wing"}, "box");
+    if (kind == "box") {
+      n.reject_unknown_keys({"generator", "origin", "lengths", "points", "clustering", "skew", "blocks", "faces"});
+      BoxSpec s;
+      s.origin = fixed_list<3>(n, "origin", s.origin);
+      s.lengths = fixed_list<3>(n, "lengths", s.lengths);
+      s.points = fixed_list<3>(n, "points", s.points);
+      s.clustering = fixed_list<3>(n, "clustering", s.clustering);
+      s.blocks = fixed_list<3>(n, "blocks", s.blocks);
+      s.skew_degrees = n.get_double("skew", 0.0);
+      s.faces = read_faces(n);
+      return box_grid(s);
+    }
+    if (kind == "cylinder") {
+      n.reject_unknown_keys({"generator", "radius", "outer_radius", "depth", "centre", "around", "radial", "span", "blocks",
+                             "first_spacing"});
+      CylinderSpec s;
+      s.radius = n.get_double("radius", s.radius);
+      s.outer_radius = n.get_double("outer_radius", s.outer_radius);
+      s.depth = n.get_double("depth", s.depth);
+      s.centre = fixed_list<2>(n, "centre", s.centre);
+      s.around = static_cast<int>(n.get_int("around", s.around));
+      s.radial = static_cast<int>(n.get_int("radial", s.radial));
+      s.span = static_cast<int>(n.get_int("span", s.span));
+      s.blocks = static_cast<int>(n.get_int("blocks", s.blocks));
+      s.first_spacing = n.get_double("first_spacing", s.first_spacing);
+      return cylinder_o_grid(s);
+    }
+    n.reject_unknown_keys({"generator", "root_chord", "tip_chord", "semispan", "quarter_chord_sweep", "section", "chord_points",
+                           "near_points", "far_points", "span_points", "beyond_points", "first_spacing", "far_field",
+                           "span_extent", "span_clustering", "tip_pinch"});
+    WingSpec s;
+    s.root_chord = n.get_double("root_chord", s.root_chord);
+    s.tip_chord = n.get_double("tip_chord", s.tip_chord);
+    s.semispan = n.get_double("semispan", s.semispan);
+    s.quarter_chord_sweep_degrees = n.get_double("quarter_chord_sweep", s.quarter_chord_sweep_degrees);
+    if (n.has("section")) {
+      const CaseNode sec = n.child("section");
+      sec.reject_unknown_keys({"x", "z"});
+      s.section_x = sec.get_double_list("x");
+      s.section_z = sec.get_double_list("z");
+    }
+    s.chord_points = static_cast<int>(n.get_int("chord_points", s.chord_points));
+    s.near_points = static_cast<int>(n.get_int("near_points", s.near_points));
+    s.far_points = static_cast<int>(n.get_int("far_points", s.far_points));
+    s.span_points = static_cast<int>(n.get_int("span_points", s.span_points));
+    s.beyond_points = static_cast<int>(n.get_int("beyond_points", s.beyond_points));
+    s.first_spacing = n.get_double("first_spacing", s.first_spacing);
+    s.far_field = n.get_double("far_field", s.far_field);
+    s.span_extent = n.get_double("span_extent", s.span_extent);
+    s.span_clustering = n.get_double("span_clustering", s.span_clustering);
+    s.tip_pinch = n.get_double("tip_pinch", s.tip_pinch);
+    return swept_wing_grid(s);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.path(), e.what()));
+  }
+}
+
+}  // namespace partita::mesh
