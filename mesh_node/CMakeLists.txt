@@ -1,4 +1,8 @@
-add_library(partita_mesh STATIC src/grid.cpp src/vtk.cpp src/generators.cpp src/deformation.cpp)
+add_library(partita_mesh STATIC src/grid.cpp src/vtk.cpp src/generators.cpp src/deformation.cpp src/mesh_solver.cpp)
 target_include_directories(partita_mesh PUBLIC include)
 target_link_libraries(partita_mesh PUBLIC partita_coupling Eigen3::Eigen fmt::fmt yaml-cpp)
 target_compile_options(partita_mesh PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(mesh_node mesh_node.cpp)
+target_link_libraries(mesh_node PRIVATE partita_mesh)
+target_compile_options(mesh_node PRIVATE ${PARTITA_WARNINGS})

@@ -1,5 +1,7 @@
 #include "partita/aero/surface_piston.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <algorithm>
 
@@ -14,9 +16,14 @@ const char* kSide[2] = {"upper", "lower"};
 SurfacePistonParameters read_surface_piston_parameters(const CaseNode& n) {
   n.reject_unknown_keys({"executable", "role", "model", "mesh_id", "ni", "nj", "span", "root_chord", "tip_chord",
                          "tip_leading_edge", "thickness", "density", "speed", "dynamic_pressure", "mach",
-                         "free_stream_pressure"});
+                         "free_stream_pressure", "geometry"});
   SurfacePistonParameters p;
   p.mesh_id = n.get_string("mesh_id", "wing");
+  p.geometry = n.get_choice("geometry", {"planform", "announced"}, "planform");
+  if (p.geometry == "announced") {
+    for (const char* key : {"ni", "nj", "span", "root_chord", "tip_chord", "tip_leading_edge", "thickness"})
+      if (n.has(key)) n.fail(key, "comes from the announced surface mesh with geometry: announced");
+  } else {
   p.ni = static_cast<int>(n.get_int("ni", 31));
   p.nj = static_cast<int>(n.get_int("nj", 21));
   if (p.ni < 3 || p.nj < 2) n.fail("ni", "need ni >= 3 and nj >= 2");
@@ -26,6 +33,7 @@ SurfacePistonParameters read_surface_piston_parameters(const CaseNode& n) {
   p.tip_leading_edge = n.get_double("tip_leading_edge", 0.0);
   p.thickness = n.get_double("thickness", 0.0);
   if (!(p.span > 0 && p.root_chord > 0 && p.tip_chord > 0)) n.fail("span", "span and chords must be positive");
+  }
   p.density = n.get_double("density");
   if (!(p.density > 0)) n.fail("density", "must be positive");
   if (n.has("dynamic_pressure") && n.get_double("dynamic_pressure") < 0) n.fail("dynamic_pressure", "must not be negative");
@@ -38,6 +46,7 @@ SurfacePistonParameters read_surface_piston_parameters(const CaseNode& n) {
 }
 
 SurfacePiston::SurfacePiston(SurfacePistonParameters p) : p_(std::move(p)) {
+  if (p_.geometry == "announced") return;  // configure() takes the patches
   for (int side = 0; side < 2; ++side)
     for (int j = 0; j < p_.nj; ++j)
       for (int i = 0; i < p_.ni; ++i) {
@@ -60,7 +69,29 @@ std::vector<Stage> SurfacePiston::stages() const {
   return {s};
 }
 
+bool SurfacePiston::configure(const std::vector<contract::SurfaceMesh>& surfaces,
+                              const std::vector<contract::StructuralMesh>&) {
+  if (p_.geometry != "announced") return true;
+  const auto it = std::find_if(surfaces.begin(), surfaces.end(), [&](const auto& m) { return m.mesh_id() == p_.mesh_id; });
+  if (it == surfaces.end()) return false;  // not announced yet
+  for (int side = 0; side < 2; ++side) {
+    const auto patch = std::find_if(it->patches().begin(), it->patches().end(), [&](const auto& q) { return q.name() == kSide[side]; });
+    if (patch == it->patches().end())
+      throw std::runtime_error(fmt::format("surface mesh '{}' (from {}) has no patch '{}'", p_.mesh_id, it->owner(), kSide[side]));
+    if (side == 1 && (static_cast<int>(patch->ni()) != p_.ni || static_cast<int>(patch->nj()) != p_.nj))
+      throw std::runtime_error(fmt::format("surface mesh '{}': patches upper and lower need the same ni x nj", p_.mesh_id));
+    p_.ni = static_cast<int>(patch->ni());
+    p_.nj = static_cast<int>(patch->nj());
+    points_[side].clear();
+    for (std::size_t k = 0; k + 2 < patch->xyz().size() + 2; k += 3)
+      points_[side].emplace_back(patch->xyz()[k], patch->xyz()[k + 1], patch->xyz()[k + 2]);
+  }
+  history_.assign(static_cast<std::size_t>(3 * 2 * p_.ni * p_.nj), 0.0);
+  return true;
+}
+
 std::vector<contract::SurfaceMesh> SurfacePiston::surface_meshes() const {
+  if (p_.geometry == "announced") return {};
   contract::SurfaceMesh m;
   m.mesh_id(p_.mesh_id);
   for (int side = 0; side < 2; ++side) {

@@ -97,6 +97,12 @@ class Runtime {
         cmd = commands_.front();
         commands_.pop_front();
         if (cmd.action() == contract::STOP) {
+          try {
+            solver_.finish();
+          } catch (const std::exception& e) {
+            fail(cmd, fmt::format("while finishing: {}", e.what()));
+            return 1;
+          }
           report(cmd, contract::DONE, "stopped", 0.0);
           spdlog::info("{}: stopped by the coordinator", options_.instance);
           return 0;

@@ -22,6 +22,10 @@ struct SurfacePistonParameters {
   double span = 1.0, root_chord = 1.0, tip_chord = 1.0, tip_leading_edge = 0.0;  // planform [m]
   double thickness = 0.0;         // half-thickness / chord of a sine-shaped section
   double density = 1.225, speed = 0.0, mach = 2.0, free_stream_pressure = 0.0;
+  // "planform": the node builds and announces the patches from the planform above;
+  // "announced": it takes patches "upper" and "lower" of SurfaceMesh mesh_id announced by
+  // another node (the mesh node's wall patches).
+  std::string geometry = "planform";
 };
 
 SurfacePistonParameters read_surface_piston_parameters(const CaseNode& section);
@@ -36,6 +40,8 @@ class SurfacePiston final : public CoupledSolver {
   std::vector<std::uint8_t> save_state() const override;
   void restore_state(const std::vector<std::uint8_t>& state) override;
   std::vector<contract::SurfaceMesh> surface_meshes() const override;
+  bool configure(const std::vector<contract::SurfaceMesh>& surfaces,
+                 const std::vector<contract::StructuralMesh>& structures) override;
 
  private:
   SurfacePistonParameters p_;

@@ -74,6 +74,8 @@ class CoupledSolver {
                          const std::vector<contract::StructuralMesh>& /*structures*/) {
     return true;
   }
+  // Called once when the coordinator stops the run (final output files).
+  virtual void finish() {}
   // Static meshes this node owns, written once before the run starts.
   virtual std::vector<contract::SurfaceMesh> surface_meshes() const { return {}; }
   virtual std::vector<contract::StructuralMesh> structural_meshes() const { return {}; }
