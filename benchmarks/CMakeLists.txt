@@ -9,3 +9,7 @@ target_compile_options(bench_structure PRIVATE ${PARTITA_WARNINGS})
 add_executable(bench_interface bench_interface.cpp)
 target_link_libraries(bench_interface PRIVATE partita_interface benchmark::benchmark)
 target_compile_options(bench_interface PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(bench_mesh bench_mesh.cpp)
+target_link_libraries(bench_mesh PRIVATE partita_mesh benchmark::benchmark)
+target_compile_options(bench_mesh PRIVATE ${PARTITA_WARNINGS})

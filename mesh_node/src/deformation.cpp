@@ -387,35 +387,60 @@ double cell_skewness(const Block& b, int i, int j, int k) {
   return skew;
 }
 
-DeformedQuality assess_deformation(const Grid& ref, const Grid& def) {
-  DeformedQuality q;
-  q.volumes = grid_quality(def);
-  q.min_volume_ratio = INFINITY;
-  for (std::size_t n = 0; n < ref.blocks.size(); ++n) {
-    const auto& a = ref.blocks[n];
-    const auto& b = def.blocks[n];
+namespace {
+// First-cell height at every wall point: distance to the next point off the wall.
+template <typename F>
+void for_each_wall_height(const std::vector<WallPatch>& patches, const Grid& g, F f) {
+  for (const auto& patch : patches) {
+    const auto& b = g.blocks[static_cast<std::size_t>(patch.block)];
+    const int axis = patch.face / 2;
+    const std::ptrdiff_t stride = axis == 0 ? 1 : axis == 1 ? b.ni : static_cast<std::ptrdiff_t>(b.ni) * b.nj;
+    const std::ptrdiff_t step = (patch.face % 2 == 0) ? stride : -stride;
+    for (const auto p : patch.points)
+      f((b.points[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + step)] - b.points[p]).norm());
+  }
+}
+}  // namespace
+
+QualityMonitor::QualityMonitor(const Grid& ref) : patches_(wall_patches(ref)) {
+  for (const auto& a : ref.blocks)
     for (int k = 0; k + 1 < a.nk; ++k)
       for (int j = 0; j + 1 < a.nj; ++j)
         for (int i = 0; i + 1 < a.ni; ++i) {
-          q.min_volume_ratio = std::min(q.min_volume_ratio, cell_volume(b, i, j, k) / cell_volume(a, i, j, k));
+          volume_.push_back(cell_volume(a, i, j, k));
+          skewness_.push_back(cell_skewness(a, i, j, k));
+        }
+  for_each_wall_height(patches_, ref, [&](double h) { height_.push_back(h); });
+}
+
+DeformedQuality QualityMonitor::assess(const Grid& def) const {
+  DeformedQuality q;
+  q.volumes.min_volume = INFINITY;
+  q.volumes.max_volume = -INFINITY;
+  q.min_volume_ratio = INFINITY;
+  std::size_t cell = 0;
+  for (std::size_t n = 0; n < def.blocks.size(); ++n) {
+    const auto& b = def.blocks[n];
+    for (int k = 0; k + 1 < b.nk; ++k)
+      for (int j = 0; j + 1 < b.nj; ++j)
+        for (int i = 0; i + 1 < b.ni; ++i, ++cell) {
+          const double v = cell_volume(b, i, j, k);
+          if (v < q.volumes.min_volume) q.volumes = {v, q.volumes.max_volume, static_cast<int>(n), i, j, k};
+          q.volumes.max_volume = std::max(q.volumes.max_volume, v);
+          q.min_volume_ratio = std::min(q.min_volume_ratio, v / volume_[cell]);
           const double s = cell_skewness(b, i, j, k);
           q.max_skewness = std::max(q.max_skewness, s);
-          q.max_skewness_change = std::max(q.max_skewness_change, std::abs(s - cell_skewness(a, i, j, k)));
+          q.max_skewness_change = std::max(q.max_skewness_change, std::abs(s - skewness_[cell]));
         }
   }
-  for (const auto& patch : wall_patches(ref)) {
-    const auto& a = ref.blocks[static_cast<std::size_t>(patch.block)];
-    const auto& b = def.blocks[static_cast<std::size_t>(patch.block)];
-    const int axis = patch.face / 2;
-    const std::ptrdiff_t stride = axis == 0 ? 1 : axis == 1 ? a.ni : static_cast<std::ptrdiff_t>(a.ni) * a.nj;
-    const std::ptrdiff_t step = (patch.face % 2 == 0) ? stride : -stride;
-    for (const auto p : patch.points) {
-      const auto next = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + step);
-      const double h0 = (a.points[next] - a.points[p]).norm(), h1 = (b.points[next] - b.points[p]).norm();
-      if (h0 > 0) q.max_wall_distance_change = std::max(q.max_wall_distance_change, std::abs(h1 / h0 - 1.0));
-    }
-  }
+  std::size_t w = 0;
+  for_each_wall_height(patches_, def, [&](double h) {
+    const double h0 = height_[w++];
+    if (h0 > 0) q.max_wall_distance_change = std::max(q.max_wall_distance_change, std::abs(h / h0 - 1.0));
+  });
   return q;
 }
+
+DeformedQuality assess_deformation(const Grid& ref, const Grid& def) { return QualityMonitor(ref).assess(def); }
 
 }  // namespace partita::mesh

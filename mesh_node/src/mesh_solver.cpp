@@ -45,6 +45,7 @@ MeshSolver::MeshSolver(const CaseNode& n, const std::string& instance, const std
     throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.key_path("grid"), e.what()));
   }
   current_ = deformer_->reference();
+  quality_ = std::make_unique<QualityMonitor>(current_);
   spdlog::info("{}: grid of {} blocks, {} points, {} cells, {} wall patches, {} interfaces", instance, grid.blocks.size(),
                grid.point_count(), grid.cell_count(), deformer_->patches().size(), grid.interfaces.size());
   if (!output_dir_.empty()) {
@@ -96,7 +97,7 @@ void MeshSolver::compute(const std::string&, const StepInfo& step, const FieldSe
   Grid next;
   deformer_->deform(displacement, next);
   const double deform_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const DeformedQuality q = assess_deformation(deformer_->reference(), next);
+  const DeformedQuality q = quality_->assess(next);
   const auto& worst = q.volumes;
   if (!(worst.min_volume > 0) || !(q.min_volume_ratio > min_volume_ratio_))
     throw std::runtime_error(fmt::format(
@@ -119,6 +120,7 @@ void MeshSolver::compute(const std::string&, const StepInfo& step, const FieldSe
   monitors.add("skewness_change", q.max_skewness_change);
   monitors.add("wall_distance_change", q.max_wall_distance_change);
   monitors.add("deform_seconds", deform_seconds);
+  monitors.add("quality_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - deform_seconds);
   steps_done_ = step.step;
   if (series_ && step.step % static_cast<std::uint32_t>(vtk_every_) == 0) {
     std::vector<std::vector<VtkField>> fields(current_.blocks.size());

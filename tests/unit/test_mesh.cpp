@@ -3,9 +3,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 
+#include "partita/mesh/generators.hpp"
 #include "partita/mesh/grid.hpp"
+#include "partita/mesh/vtk.hpp"
 
 namespace partita::mesh {
 namespace {
@@ -107,6 +111,87 @@ TEST(Grid, PointMatchedInterfacesAreFound) {
   EXPECT_EQ(found[0].face_a, 1);
   EXPECT_EQ(found[0].b, 1);
   EXPECT_EQ(found[0].face_b, 0);
+}
+
+
+TEST(Grid, ConnectivityFileRoundTripAndErrors) {
+  WingSpec spec;
+  spec.chord_points = 9;
+  spec.near_points = 5;
+  spec.far_points = 4;
+  spec.span_points = 9;
+  spec.beyond_points = 4;
+  spec.tip_pinch = 0.05;
+  const Grid g = swept_wing_grid(spec);
+  const std::string xyz = temp("partita_conn.xyz"), yaml = temp("partita_conn.yaml");
+  write_plot3d(g, xyz, Plot3dFormat::Binary);
+  write_connectivity(g, yaml);
+  Grid back = read_plot3d(xyz, Plot3dFormat::Binary);
+  read_connectivity(back, yaml, default_tolerance(back));
+  ASSERT_EQ(back.interfaces.size(), g.interfaces.size());
+  for (std::size_t i = 0; i < g.interfaces.size(); ++i) {
+    EXPECT_EQ(back.interfaces[i].a, g.interfaces[i].a);
+    EXPECT_EQ(back.interfaces[i].face_b, g.interfaces[i].face_b);
+    EXPECT_EQ(back.interfaces[i].map, g.interfaces[i].map);
+  }
+  for (std::size_t b = 0; b < g.blocks.size(); ++b) {
+    EXPECT_EQ(back.blocks[b].name, g.blocks[b].name);
+    for (int f = 0; f < kFaces; ++f) {
+      EXPECT_EQ(back.blocks[b].faces[static_cast<std::size_t>(f)].kind, g.blocks[b].faces[static_cast<std::size_t>(f)].kind);
+      EXPECT_EQ(back.blocks[b].faces[static_cast<std::size_t>(f)].patch, g.blocks[b].faces[static_cast<std::size_t>(f)].patch);
+    }
+  }
+  auto expect_error = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(yaml) << text;
+    Grid h = read_plot3d(xyz, Plot3dFormat::Binary);
+    try {
+      read_connectivity(h, yaml, default_tolerance(h));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(yaml), std::string::npos) << e.what();
+    }
+  };
+  expect_error("blocks: []\n", "lists 0 blocks, the grid has 8");
+  std::string eight;
+  for (int b = 0; b < 8; ++b) eight += "  - {faces: {i-min: far-field}}\n";
+  expect_error("blocks:\n" + eight, "has no boundary condition");
+  expect_error("blocks:\n  - {faces: {i-side: wall:x}}\n" + eight.substr(eight.find('\n') + 1), "'i-side' is not a face");
+  expect_error("blocks:\n  - {faces: {i-min: porous}}\n" + eight.substr(eight.find('\n') + 1), "unknown boundary condition 'porous'");
+  expect_error("blocks:\n" + eight + "interfaces:\n  - {a: 1, face_a: j-min, b: 2, face_b: j-max}\n",
+               "declared joined but their points do not coincide");
+  std::filesystem::remove(xyz);
+  std::filesystem::remove(yaml);
+}
+
+TEST(Grid, SingleBlockPlot3dAndVtkHoldTheSamePoints) {
+  const Block b = box(5, 4, 3, 0.0, 2.0);
+  for (auto format : {Plot3dFormat::Ascii, Plot3dFormat::Binary}) {
+    const std::string path = temp("partita_block.xyz");
+    write_plot3d_block(b, path, format);
+    const Block back = read_plot3d_block(path, format);
+    EXPECT_EQ(back.points, b.points);
+    std::filesystem::remove(path);
+  }
+  // The .vts carries the points raw-appended after an 8-byte length: read them back.
+  const std::string vts = temp("partita_block.vts");
+  std::vector<double> field(b.cell_count(), 0.0);
+  for (std::size_t c = 0; c < field.size(); ++c) field[c] = static_cast<double>(c);
+  write_vts(vts, b, {}, {{"cell_number", 1, field}});
+  std::ifstream in(vts, std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(all.find("WholeExtent=\"0 4 0 3 0 2\""), std::string::npos);
+  const std::size_t data = all.find("<AppendedData encoding=\"raw\">\n_") + 31;
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, all.data() + data, 8);  // the cell field first
+  ASSERT_EQ(bytes, 8 * field.size());
+  std::memcpy(&bytes, all.data() + data + 8 + bytes, 8);
+  ASSERT_EQ(bytes, 24 * b.points.size());
+  std::vector<double> xyz(3 * b.points.size());
+  std::memcpy(xyz.data(), all.data() + data + 16 + 8 * field.size(), bytes);
+  for (std::size_t p = 0; p < b.points.size(); ++p) EXPECT_EQ(Eigen::Vector3d(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]), b.points[p]);
+  EXPECT_THROW(write_vts(vts, b, {{"short", 1, {1.0}}}), std::runtime_error);
+  std::filesystem::remove(vts);
 }
 
 }  // namespace

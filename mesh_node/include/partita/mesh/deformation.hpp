@@ -106,6 +106,17 @@ struct DeformedQuality {
 // Skewness of cell (i, j, k): the largest |cos| of the angles between the lines joining
 // opposite face centres (0 for a rectangular cell).
 double cell_skewness(const Block& b, int i, int j, int k);
+// Keeps the reference grid's cell volumes, skewness and first-cell heights, so each
+// assessment costs one pass over the deformed grid.
+class QualityMonitor {
+ public:
+  explicit QualityMonitor(const Grid& reference);
+  DeformedQuality assess(const Grid& deformed) const;
+
+ private:
+  std::vector<WallPatch> patches_;
+  std::vector<double> volume_, skewness_, height_;  // cells (blocks in order), wall points
+};
 DeformedQuality assess_deformation(const Grid& reference, const Grid& deformed);
 
 }  // namespace partita::mesh

@@ -33,6 +33,7 @@ class MeshSolver final : public CoupledSolver {
  private:
   std::string surface_mesh_, volume_mesh_, output_dir_;
   std::unique_ptr<GridDeformer> deformer_;
+  std::unique_ptr<QualityMonitor> quality_;
   Grid current_;
   double min_volume_ratio_ = 0.0, max_skewness_ = 1.0;
   int vtk_every_ = 0;
