@@ -1,0 +1,130 @@
+#pragma once
+// Pressure-based finite-volume solver for incompressible laminar flow on moving
+// multi-block structured grids (seed chapter 3; METHOD.md §1-4):
+//  - collocated cell-centred unknowns u, v, w, p; volume fluxes on the faces;
+//  - convection: first-order upwind, hybrid, or bounded second order (van Leer TVD as a
+//    deferred correction on upwind); diffusion with the non-orthogonal cross terms as a
+//    deferred correction (the seed's q_ij, i != j, in the source);
+//  - SIMPLE (steady, or iterated inside each backward-Euler step with under-relaxation)
+//    and PISO with any number of correctors (Issa 1985);
+//  - face fluxes by momentum interpolation: Rhie-Chow, or the time-step-independent
+//    variant (METHOD.md §2, seed eq. 3-67), which also removes the dependence on the
+//    velocity under-relaxation factor;
+//  - moving grids: cell volumes J advanced by the geometric conservation law with the
+//    seed's four schemes (METHOD.md §4), or taken from the new grid (no GCL, for tests).
+#include <Eigen/Dense>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/ldu.hpp"
+#include "partita/mesh/grid.hpp"
+
+namespace partita::fluid {
+
+enum class Algorithm { Simple, Piso };
+enum class Convection { Upwind, Hybrid, VanLeer };
+enum class Interpolation { RhieChow, TimeStepIndependent };
+enum class Gcl { FirstOrderImplicit, FirstOrderAveraged, SecondOrderImplicit, SecondOrderAveraged, NewGridVolume };
+
+// Boundary data of one patch: the velocity of a lid, inlet or far field, the pressure of
+// an outlet or far field. Walls move with the grid.
+struct PatchValue {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double pressure = 0.0;
+};
+
+struct FlowSettings {
+  double density = 1.0, viscosity = 0.01;
+  Algorithm algorithm = Algorithm::Simple;
+  int piso_correctors = 4;
+  int outer_iterations = 100;          // SIMPLE iterations per time step (at most)
+  double outer_tolerance = 1e-6;       // on the normalized momentum and pressure residuals
+  double relax_velocity = 0.7, relax_pressure = 0.3;  // SIMPLE only
+  bool consistent = false;             // SIMPLEC (Van Doormaal & Raithby): use relax_pressure 1
+  Convection convection = Convection::VanLeer;
+  Interpolation interpolation = Interpolation::TimeStepIndependent;
+  Gcl gcl = Gcl::FirstOrderImplicit;
+  int non_orthogonal_correctors = 0;   // extra pressure solves per corrector
+  SolverControl momentum_solver{1e-12, 0.01, 200};
+  SolverControl pressure_solver{1e-12, 0.01, 2000};
+  std::map<std::string, PatchValue> patches;  // by patch name
+};
+
+struct StepStats {
+  int iterations = 0;                    // SIMPLE outer iterations, or 1 for PISO
+  double momentum_residual = 0, pressure_residual = 0;  // initial normalized residuals of the last iteration
+  double continuity_error = 0;           // sum |div(flux)| / sum |flux| after the step
+  double courant = 0;                    // largest cell Courant number
+  int pressure_iterations = 0;           // linear-solver iterations over the step
+  bool converged = false;
+};
+
+class FlowSolver {
+ public:
+  FlowSolver(const mesh::Grid& grid, FlowSettings settings);
+
+  void set_uniform(const Eigen::Vector3d& velocity, double pressure);
+  // One time step of size dt. With new_grid the grid moves to it during the step.
+  StepStats step(double dt, const mesh::Grid* new_grid = nullptr);
+  // Steady SIMPLE (no time derivative) until the residuals fall below tolerance.
+  StepStats solve_steady(int max_iterations, double tolerance);
+
+  const FvMesh& mesh() const { return mesh_; }
+  Eigen::Vector3d velocity(std::size_t cell) const { return {u_[0][cell], u_[1][cell], u_[2][cell]}; }
+  double pressure(std::size_t cell) const { return p_[cell]; }
+  const std::vector<double>& pressure() const { return p_; }
+  const std::vector<double>& flux() const { return flux_; }
+  const std::vector<double>& volumes() const { return J_; }
+  // Pressure and viscous force on a patch [N] (density times the kinematic quantities).
+  Eigen::Vector3d patch_force(const std::string& patch) const;
+  // Pressure at the faces of a patch, in face order.
+  std::vector<double> patch_pressure(const std::string& patch) const;
+
+  std::vector<std::uint8_t> save_state() const;
+  void restore_state(const std::vector<std::uint8_t>& state);
+
+ private:
+  struct Momentum;
+  void move_grid(double dt, const mesh::Grid& grid);
+  void update_boundary_values();
+  void gradient(const std::vector<double>& phi, const std::vector<double>& boundary, std::vector<Eigen::Vector3d>& g) const;
+  void assemble_momentum(double dt, bool relax);
+  double solve_momentum();
+  // One pressure solution from the current momentum matrix; corrects flux, u and p.
+  double correct_pressure(double dt, bool relax, int& linear_iterations);
+  void compute_hbya();
+  double continuity_error() const;
+  double courant(double dt) const;
+  bool transient() const { return !steady_; }
+  bool second_order() const { return settings_.gcl == Gcl::SecondOrderImplicit || settings_.gcl == Gcl::SecondOrderAveraged; }
+
+  FvMesh mesh_;
+  FlowSettings settings_;
+  bool steady_ = false;
+  std::size_t steps_ = 0;
+  // Fields (cells) and their previous time levels.
+  std::array<std::vector<double>, 3> u_, u_old_, u_old2_, u_prev_, hbya_;
+  std::vector<double> p_, p_prev_;
+  std::vector<double> J_, J_old_, J_old2_;
+  // Face fluxes: absolute volume flux u.S (interior and boundary), grid flux G.
+  std::vector<double> flux_, flux_old_, flux_old2_, flux_prev_, bflux_, gflux_, bgflux_, gflux_half_old_, bgflux_half_old_;
+  std::vector<Eigen::Vector3d> area_old_, area_old2_;
+  std::vector<Eigen::Vector3d> bgrid_velocity_;  // boundary-face grid velocity (moving walls)
+  std::vector<Eigen::Vector3d> points_old_, points_old2_;
+  // Boundary values per boundary face.
+  std::array<std::vector<double>, 3> ub_;
+  std::vector<double> pb_;
+  std::vector<char> fixed_pressure_;    // boundary face has a prescribed pressure (outlet)
+  // Momentum system: shared matrix, sources without / with the pressure gradient.
+  LduMatrix A_;
+  std::array<std::vector<double>, 3> source_;
+  std::vector<double> rAU_;  // V / a_P
+  double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
+  bool have_old2_ = false;
+};
+
+}  // namespace partita::fluid

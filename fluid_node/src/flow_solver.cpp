@@ -1,0 +1,643 @@
+#include "partita/fluid/flow_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "partita/coupling/state_io.hpp"
+
+namespace partita::fluid {
+namespace {
+using mesh::Boundary;
+constexpr double kTiny = 1e-300;
+
+double vanleer(double r) { return (r + std::abs(r)) / (1.0 + std::abs(r)); }
+
+void check_finite(double residual, const char* where) {
+  if (!std::isfinite(residual))
+    throw std::runtime_error(fmt::format("flow solver diverged ({} residual is not finite): reduce the time step or the "
+                                         "under-relaxation factors",
+                                         where));
+}
+
+Eigen::Vector3d face_velocity(const std::array<Eigen::Vector3d, 4>& before, const std::array<Eigen::Vector3d, 4>& after,
+                              double dt) {
+  return 0.25 * ((after[0] - before[0]) + (after[1] - before[1]) + (after[2] - before[2]) + (after[3] - before[3])) / dt;
+}
+}  // namespace
+
+FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(grid), settings_(std::move(settings)) {
+  if (!(settings_.density > 0 && settings_.viscosity > 0)) throw std::runtime_error("flow solver: density and viscosity must be positive");
+  const std::size_t N = mesh_.cells(), F = mesh_.faces(), B = mesh_.boundary_faces();
+  for (int c = 0; c < 3; ++c) {
+    u_[c].assign(N, 0.0);
+    ub_[c].assign(B, 0.0);
+    hbya_[c].assign(N, 0.0);
+    source_[c].assign(N, 0.0);
+  }
+  u_old_ = u_old2_ = u_prev_ = u_;
+  p_.assign(N, 0.0);
+  p_prev_ = p_;
+  J_ = mesh_.volume;
+  J_old_ = J_old2_ = J_;
+  flux_.assign(F, 0.0);
+  flux_old_ = flux_old2_ = flux_prev_ = flux_;
+  gflux_.assign(F, 0.0);
+  gflux_half_old_ = gflux_;
+  bflux_.assign(B, 0.0);
+  bgflux_.assign(B, 0.0);
+  bgflux_half_old_ = bgflux_;
+  area_old_ = area_old2_ = mesh_.area;
+  points_old_ = points_old2_ = mesh_.points;
+  pb_.assign(B, 0.0);
+  bgrid_velocity_.assign(B, Eigen::Vector3d::Zero());
+  fixed_pressure_.assign(B, 0);
+  rAU_.assign(N, 0.0);
+  A_.owner = &mesh_.owner;
+  A_.neighbour = &mesh_.neighbour;
+  A_.resize(N, F);
+  for (const auto& p : mesh_.patches) {
+    const bool needs_value = p.kind == Boundary::Lid || p.kind == Boundary::Inlet || p.kind == Boundary::FarField;
+    if (needs_value && !settings_.patches.count(p.name))
+      throw std::runtime_error(fmt::format("flow solver: patch '{}' ({}) needs a velocity", p.name, mesh::boundary_name(p.kind)));
+    if (p.kind == Boundary::Periodic) throw std::runtime_error(fmt::format("flow solver: periodic patch '{}' is not supported yet", p.name));
+  }
+  for (const auto& [name, value] : settings_.patches)
+    if (std::none_of(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; }))
+      throw std::runtime_error(fmt::format("flow solver: no patch named '{}' in the grid", name));
+  update_boundary_values();
+}
+
+void FlowSolver::set_uniform(const Eigen::Vector3d& v, double p) {
+  for (int c = 0; c < 3; ++c) std::fill(u_[c].begin(), u_[c].end(), v(c));
+  std::fill(p_.begin(), p_.end(), p);
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) flux_[f] = v.dot(mesh_.area[f]);
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) bflux_[f] = v.dot(mesh_.boundary_area[f]);  // outlets keep it
+  update_boundary_values();
+  u_old_ = u_old2_ = u_prev_ = u_;
+  flux_old_ = flux_old2_ = flux_prev_ = flux_;
+  p_prev_ = p_;
+}
+
+void FlowSolver::update_boundary_values() {
+  // Velocity and pressure on every boundary face from its patch kind; fluxes through
+  // fixed-velocity faces. Walls move with the grid: their flux is the grid flux.
+  for (std::size_t pi = 0; pi < mesh_.patches.size(); ++pi) {
+    const Patch& patch = mesh_.patches[pi];
+    const auto it = settings_.patches.find(patch.name);
+    const PatchValue value = it == settings_.patches.end() ? PatchValue{} : it->second;
+    for (std::size_t f = patch.start; f < patch.start + patch.size; ++f) {
+      const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+      const Eigen::Vector3d& S = mesh_.boundary_area[f];
+      const Eigen::Vector3d uP(u_[0][P], u_[1][P], u_[2][P]);
+      Eigen::Vector3d ub = uP;
+      bool fixed_p = false;
+      Boundary kind = patch.kind;
+      if (kind == Boundary::FarField) kind = value.velocity.dot(S) < 0 ? Boundary::Inlet : Boundary::Outlet;
+      switch (kind) {
+        case Boundary::Wall:
+          ub = bgrid_velocity_[f];
+          bflux_[f] = bgflux_[f];
+          break;
+        case Boundary::Lid:
+          ub = value.velocity;
+          bflux_[f] = bgflux_[f];
+          break;
+        case Boundary::Inlet:
+          ub = value.velocity;
+          bflux_[f] = ub.dot(S);
+          break;
+        case Boundary::Outlet:
+          fixed_p = true;
+          break;  // bflux_ from the pressure equation
+        case Boundary::Symmetry:
+        case Boundary::Slip: {
+          const Eigen::Vector3d n = S.normalized();
+          ub = uP - uP.dot(n) * n;
+          bflux_[f] = bgflux_[f];
+          break;
+        }
+        default:
+          throw std::runtime_error(fmt::format("flow solver: patch '{}': condition {} not supported", patch.name,
+                                               mesh::boundary_name(patch.kind)));
+      }
+      for (int c = 0; c < 3; ++c) ub_[c][f] = ub(c);
+      fixed_pressure_[f] = fixed_p ? 1 : 0;
+      pb_[f] = fixed_p ? value.pressure : p_[P];
+    }
+  }
+}
+
+void FlowSolver::gradient(const std::vector<double>& phi, const std::vector<double>& boundary,
+                          std::vector<Eigen::Vector3d>& g) const {
+  g.assign(mesh_.cells(), Eigen::Vector3d::Zero());
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double pf = mesh_.weight[f] * phi[o] + (1 - mesh_.weight[f]) * phi[n];
+    g[o] += pf * mesh_.area[f];
+    g[n] -= pf * mesh_.area[f];
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+    g[static_cast<std::size_t>(mesh_.boundary_owner[f])] += boundary[f] * mesh_.boundary_area[f];
+  for (std::size_t c = 0; c < mesh_.cells(); ++c) g[c] /= mesh_.volume[c];
+}
+
+void FlowSolver::move_grid(double dt, const mesh::Grid& grid) {
+  // Old geometry, new geometry, grid fluxes G and the GCL update of J (METHOD.md §4).
+  const auto before = mesh_.points;
+  const auto area_before = mesh_.area;
+  const auto barea_before = mesh_.boundary_area;
+  mesh_.update_geometry(grid);
+  const bool second = second_order() && have_old2_;
+  auto quad = [](const std::vector<Eigen::Vector3d>& pts, const std::array<std::size_t, 4>& ids) {
+    return std::array<Eigen::Vector3d, 4>{pts[ids[0]], pts[ids[1]], pts[ids[2]], pts[ids[3]]};
+  };
+  auto grid_flux = [&](const std::array<std::size_t, 4>& ids, const Eigen::Vector3d& S_old, const Eigen::Vector3d& S_new,
+                       double& half_old) {
+    const auto a = quad(before, ids), b = quad(mesh_.points, ids);
+    const Eigen::Vector3d xdot = face_velocity(a, b, dt);
+    switch (settings_.gcl) {
+      case Gcl::FirstOrderImplicit:
+      case Gcl::NewGridVolume:
+        return xdot.dot(S_new);
+      case Gcl::FirstOrderAveraged:
+        return xdot.dot(0.5 * (S_old + S_new));
+      case Gcl::SecondOrderImplicit: {
+        if (!second) return xdot.dot(S_new);
+        const auto c = quad(points_old2_, ids);
+        // BDF2 grid velocity (3 x^{n+1} - 4 x^n + x^{n-1}) / (2 dt) at the face centre.
+        Eigen::Vector3d v = Eigen::Vector3d::Zero();
+        for (int q = 0; q < 4; ++q) v += 0.25 * (3 * b[static_cast<std::size_t>(q)] - 4 * a[static_cast<std::size_t>(q)] + c[static_cast<std::size_t>(q)]) / (2 * dt);
+        return v.dot(S_new);
+      }
+      case Gcl::SecondOrderAveraged: {
+        const double half = xdot.dot(0.5 * (S_old + S_new));
+        const double g = second ? 1.5 * half - 0.5 * half_old : half;
+        half_old = half;
+        return g;
+      }
+    }
+    return 0.0;
+  };
+  for (std::size_t f = 0; f < mesh_.faces(); ++f)
+    gflux_[f] = grid_flux(mesh_.face_points[f], area_before[f], mesh_.area[f], gflux_half_old_[f]);
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    bgflux_[f] = grid_flux(mesh_.boundary_points[f], barea_before[f], mesh_.boundary_area[f], bgflux_half_old_[f]);
+    bgrid_velocity_[f] = face_velocity(quad(before, mesh_.boundary_points[f]), quad(mesh_.points, mesh_.boundary_points[f]), dt);
+  }
+  // dJ/dt = sum of outward grid fluxes.
+  std::vector<double> G(mesh_.cells(), 0.0);
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    G[static_cast<std::size_t>(mesh_.owner[f])] += gflux_[f];
+    G[static_cast<std::size_t>(mesh_.neighbour[f])] -= gflux_[f];
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) G[static_cast<std::size_t>(mesh_.boundary_owner[f])] += bgflux_[f];
+  for (std::size_t c = 0; c < mesh_.cells(); ++c) {
+    if (settings_.gcl == Gcl::NewGridVolume)
+      J_[c] = mesh_.volume[c];
+    else if (second)
+      J_[c] = (4 * J_old_[c] - J_old2_[c] + 2 * dt * G[c]) / 3.0;
+    else
+      J_[c] = J_old_[c] + dt * G[c];
+  }
+  points_old2_ = before;
+  // Carry the fluxes over to the new face areas (their Rhie-Chow part unchanged), so that
+  // the momentum predictor sees fluxes of one geometry: u . (S^{n+1} - S^n) added.
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double w = mesh_.weight[f];
+    const Eigen::Vector3d uf(w * u_[0][o] + (1 - w) * u_[0][n], w * u_[1][o] + (1 - w) * u_[1][n], w * u_[2][o] + (1 - w) * u_[2][n]);
+    flux_[f] += uf.dot(mesh_.area[f] - area_before[f]);
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    bflux_[f] += Eigen::Vector3d(u_[0][P], u_[1][P], u_[2][P]).dot(mesh_.boundary_area[f] - barea_before[f]);
+  }
+}
+
+void FlowSolver::assemble_momentum(double dt, bool relax) {
+  const double rho = settings_.density, mu = settings_.viscosity;
+  const std::size_t N = mesh_.cells();
+  A_.zero();
+  for (int c = 0; c < 3; ++c) std::fill(source_[c].begin(), source_[c].end(), 0.0);
+  std::array<std::vector<Eigen::Vector3d>, 3> grad;
+  for (int c = 0; c < 3; ++c) gradient(u_[c], ub_[c], grad[c]);
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const Eigen::Vector3d& S = mesh_.area[f];
+    const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+    const double k = S.squaredNorm() / S.dot(d);
+    double D = mu * k;
+    const double m = rho * (flux_[f] - gflux_[f]);
+    const double w = mesh_.weight[f];
+    if (settings_.convection == Convection::Hybrid && std::abs(m) < 2.0 * D) {
+      A_.diag[o] += m * w;
+      A_.upper[f] += m * (1 - w);
+      A_.diag[n] -= m * (1 - w);
+      A_.lower[f] -= m * w;
+    } else {
+      if (settings_.convection == Convection::Hybrid) D = 0.0;
+      A_.diag[o] += std::max(m, 0.0);
+      A_.upper[f] += std::min(m, 0.0);
+      A_.diag[n] += std::max(-m, 0.0);
+      A_.lower[f] += std::min(-m, 0.0);
+    }
+    A_.diag[o] += D;
+    A_.diag[n] += D;
+    A_.upper[f] -= D;
+    A_.lower[f] -= D;
+    const Eigen::Vector3d cross = S - k * d;  // non-orthogonal part of the area
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d gf = w * grad[c][o] + (1 - w) * grad[c][n];
+      const double nonorth = mu * cross.dot(gf);
+      source_[c][o] += nonorth;
+      source_[c][n] -= nonorth;
+      if (settings_.convection == Convection::VanLeer && m != 0.0) {
+        // Bounded second-order face value by a deferred correction on upwind.
+        const bool from_owner = m > 0;
+        const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
+        const double delta = u_[c][Dn] - u_[c][C];
+        if (std::abs(delta) > 1e-300) {
+          const Eigen::Vector3d dCD = from_owner ? d : Eigen::Vector3d(-d);
+          const double r = 2.0 * grad[c][C].dot(dCD) / delta - 1.0;
+          const double correction = 0.5 * vanleer(r) * delta;  // phi_f - phi_C
+          source_[c][o] -= m * correction;
+          source_[c][n] += m * correction;
+        }
+      }
+    }
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh_.boundary_area[f];
+    const Eigen::Vector3d d = mesh_.boundary_centre[f] - mesh_.centre[P];
+    const double m = rho * (bflux_[f] - bgflux_[f]);
+    if (fixed_pressure_[f]) {  // outlet: zero-gradient velocity
+      A_.diag[P] += std::max(m, 0.0);
+      for (int c = 0; c < 3; ++c) source_[c][P] -= std::min(m, 0.0) * u_[c][P];
+      continue;
+    }
+    const double k = S.squaredNorm() / S.dot(d), D = mu * k;
+    A_.diag[P] += D + std::max(m, 0.0);
+    const Eigen::Vector3d cross = S - k * d;  // non-orthogonal part, with the cell gradient
+    for (int c = 0; c < 3; ++c) source_[c][P] += (D - std::min(m, 0.0)) * ub_[c][f] + mu * cross.dot(grad[c][P]);
+  }
+  // Time derivative: backward Euler, or BDF2 with the second-order GCL schemes.
+  time_coefficient_ = time_coefficient_old_ = 0.0;
+  if (transient()) {
+    const bool bdf2 = second_order() && have_old2_;
+    for (std::size_t c = 0; c < N; ++c) {
+      A_.diag[c] += (bdf2 ? 1.5 : 1.0) * rho * J_[c] / dt;
+      for (int q = 0; q < 3; ++q)
+        source_[q][c] += bdf2 ? rho * (2.0 * J_old_[c] * u_old_[q][c] - 0.5 * J_old2_[c] * u_old2_[q][c]) / dt
+                              : rho * J_old_[c] * u_old_[q][c] / dt;
+    }
+    time_coefficient_ = bdf2 ? 2.0 : 1.0;
+    time_coefficient_old_ = bdf2 ? -0.5 : 0.0;
+  }
+  if (relax) {
+    const double a = settings_.relax_velocity;
+    for (std::size_t c = 0; c < N; ++c) {
+      const double d0 = A_.diag[c];
+      A_.diag[c] = d0 / a;
+      for (int q = 0; q < 3; ++q) source_[q][c] += (1 - a) / a * d0 * u_[q][c];
+    }
+  }
+  for (std::size_t c = 0; c < N; ++c) rAU_[c] = mesh_.volume[c] / A_.diag[c];
+}
+
+double FlowSolver::solve_momentum() {
+  // Momentum predictor with the current pressure gradient.
+  std::vector<Eigen::Vector3d> gp;
+  gradient(p_, pb_, gp);
+  double residual = 0;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> b = source_[c];
+    for (std::size_t i = 0; i < b.size(); ++i) b[i] -= mesh_.volume[i] * gp[i](c);
+    const auto r = solve_bicgstab_dilu(A_, u_[c], b, settings_.momentum_solver);
+    check_finite(r.final_residual, "momentum");
+    residual = std::max(residual, r.initial_residual);
+  }
+  return residual;
+}
+
+void FlowSolver::compute_hbya() {
+  // HbyA = (b - sum_nb a_nb u_nb) / a_P, the velocity without the pressure gradient.
+  for (int c = 0; c < 3; ++c) {
+    auto& h = hbya_[c];
+    h = source_[c];
+    for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+      const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+      h[o] -= A_.upper[f] * u_[c][n];
+      h[n] -= A_.lower[f] * u_[c][o];
+    }
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] /= A_.diag[i];
+  }
+}
+
+double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iterations) {
+  const std::size_t N = mesh_.cells(), F = mesh_.faces();
+  const double rho = settings_.density;
+  compute_hbya();
+  // Predicted face fluxes: interpolated HbyA (the Rhie-Chow form), plus for the
+  // time-step-independent variant the old levels' flux differences (seed eq. 3-67) and
+  // the under-relaxation term, so that a converged solution depends on neither.
+  std::vector<double> phi(F);
+  const bool tsi = settings_.interpolation == Interpolation::TimeStepIndependent;
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double w = mesh_.weight[f];
+    const Eigen::Vector3d& S = mesh_.area[f];
+    Eigen::Vector3d h;
+    for (int c = 0; c < 3; ++c) h(c) = w * hbya_[c][o] + (1 - w) * hbya_[c][n];
+    phi[f] = h.dot(S);
+    if (tsi && transient()) {
+      auto interp = [&](const std::array<std::vector<double>, 3>& v, const Eigen::Vector3d& area) {
+        Eigen::Vector3d x;
+        for (int c = 0; c < 3; ++c) x(c) = w * v[c][o] + (1 - w) * v[c][n];
+        return x.dot(area);
+      };
+      const double ratio_o = rho * J_old_[o] / dt / A_.diag[o], ratio_n = rho * J_old_[n] / dt / A_.diag[n];
+      const double ratio = w * ratio_o + (1 - w) * ratio_n;
+      phi[f] += time_coefficient_ * ratio * (flux_old_[f] - interp(u_old_, area_old_[f]));
+      if (time_coefficient_old_ != 0.0) {
+        const double r2 = w * rho * J_old2_[o] / dt / A_.diag[o] + (1 - w) * rho * J_old2_[n] / dt / A_.diag[n];
+        phi[f] += time_coefficient_old_ * r2 * (flux_old2_[f] - interp(u_old2_, area_old2_[f]));
+      }
+    }
+    if (tsi && relax) {
+      Eigen::Vector3d x;
+      for (int c = 0; c < 3; ++c) x(c) = w * u_prev_[c][o] + (1 - w) * u_prev_[c][n];
+      phi[f] += (1 - settings_.relax_velocity) * (flux_prev_[f] - x.dot(S));
+    }
+  }
+  // SIMPLEC: the pressure equation with V / (a_P - sum a_nb) instead of V / a_P; the
+  // difference of the two times the current pressure gradient moves into HbyA.
+  std::vector<double> rA = rAU_;
+  if (relax && settings_.consistent) {
+    std::vector<double> rowsum(N, 0.0);
+    for (std::size_t f = 0; f < F; ++f) {
+      rowsum[static_cast<std::size_t>(mesh_.owner[f])] += A_.upper[f];
+      rowsum[static_cast<std::size_t>(mesh_.neighbour[f])] += A_.lower[f];
+    }
+    for (std::size_t c = 0; c < N; ++c) rA[c] = mesh_.volume[c] / (A_.diag[c] + rowsum[c]);
+    for (std::size_t f = 0; f < F; ++f) {
+      const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+      const double w = mesh_.weight[f];
+      const Eigen::Vector3d& S = mesh_.area[f];
+      const double k = S.squaredNorm() / S.dot(mesh_.centre[n] - mesh_.centre[o]);
+      phi[f] += (w * (rA[o] - rAU_[o]) + (1 - w) * (rA[n] - rAU_[n])) * k * (p_[n] - p_[o]);
+    }
+    std::vector<Eigen::Vector3d> gp0;
+    gradient(p_, pb_, gp0);
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t i = 0; i < N; ++i) hbya_[c][i] -= (rAU_[i] - rA[i]) * gp0[i](c);
+  }
+  std::vector<double> bphi(mesh_.boundary_faces());
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    bphi[f] = fixed_pressure_[f] ? Eigen::Vector3d(hbya_[0][P], hbya_[1][P], hbya_[2][P]).dot(mesh_.boundary_area[f]) : bflux_[f];
+  }
+  // Pressure equation: sum over faces of (phi* - (V/a_P)_f [k (p_N - p_P) + cross . grad p]) = 0.
+  LduMatrix L;
+  L.owner = &mesh_.owner;
+  L.neighbour = &mesh_.neighbour;
+  L.resize(N, F);
+  std::vector<double> coef(F), rhs(N, 0.0), bcoef(mesh_.boundary_faces(), 0.0);
+  bool any_fixed = false;
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const Eigen::Vector3d& S = mesh_.area[f];
+    const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+    const double rAUf = mesh_.weight[f] * rA[o] + (1 - mesh_.weight[f]) * rA[n];
+    coef[f] = rAUf * S.squaredNorm() / S.dot(d);
+    L.diag[o] += coef[f];
+    L.diag[n] += coef[f];
+    L.upper[f] = L.lower[f] = -coef[f];
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    if (!fixed_pressure_[f]) continue;
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh_.boundary_area[f];
+    bcoef[f] = rA[P] * S.squaredNorm() / S.dot(mesh_.boundary_centre[f] - mesh_.centre[P]);
+    L.diag[P] += bcoef[f];
+    any_fixed = true;
+  }
+  double initial = 0;
+  std::vector<double> p_new = p_;
+  for (int pass = 0; pass <= settings_.non_orthogonal_correctors; ++pass) {
+    std::vector<Eigen::Vector3d> gp;
+    gradient(p_new, pb_, gp);
+    std::vector<double> phi_star = phi;
+    for (std::size_t f = 0; f < F; ++f) {
+      const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+      const Eigen::Vector3d& S = mesh_.area[f];
+      const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+      const double rAUf = mesh_.weight[f] * rA[o] + (1 - mesh_.weight[f]) * rA[n];
+      const Eigen::Vector3d cross = S - S.squaredNorm() / S.dot(d) * d;
+      phi_star[f] -= rAUf * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
+    }
+    std::fill(rhs.begin(), rhs.end(), 0.0);
+    for (std::size_t f = 0; f < F; ++f) {
+      rhs[static_cast<std::size_t>(mesh_.owner[f])] -= phi_star[f];
+      rhs[static_cast<std::size_t>(mesh_.neighbour[f])] += phi_star[f];
+    }
+    for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+      const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+      rhs[P] -= bphi[f];
+      if (fixed_pressure_[f]) rhs[P] += bcoef[f] * pb_[f];
+    }
+    LduMatrix Lp = L;
+    if (!any_fixed) {  // closed domain: the pressure level is set at cell 0
+      rhs[0] += Lp.diag[0] * 0.0;
+      Lp.diag[0] *= 2.0;
+    }
+    const auto r = solve_pcg_dic(Lp, p_new, rhs, settings_.pressure_solver);
+    check_finite(r.final_residual, "pressure");
+    linear_iterations += r.iterations;
+    if (pass == 0) initial = r.initial_residual;
+    if (pass == settings_.non_orthogonal_correctors) {
+      for (std::size_t f = 0; f < F; ++f)
+        flux_[f] = phi_star[f] - coef[f] * (p_new[static_cast<std::size_t>(mesh_.neighbour[f])] - p_new[static_cast<std::size_t>(mesh_.owner[f])]);
+      for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+        if (fixed_pressure_[f]) bflux_[f] = bphi[f] - bcoef[f] * (pb_[f] - p_new[static_cast<std::size_t>(mesh_.boundary_owner[f])]);
+    }
+  }
+  if (relax)
+    for (std::size_t c = 0; c < N; ++c) p_[c] += settings_.relax_pressure * (p_new[c] - p_[c]);
+  else
+    p_ = p_new;
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+    if (!fixed_pressure_[f]) pb_[f] = p_[static_cast<std::size_t>(mesh_.boundary_owner[f])];
+  std::vector<Eigen::Vector3d> gp;
+  gradient(p_, pb_, gp);
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < N; ++i) u_[c][i] = hbya_[c][i] - rA[i] * gp[i](c);
+  update_boundary_values();
+  return initial;
+}
+
+double FlowSolver::continuity_error() const {
+  std::vector<double> div(mesh_.cells(), 0.0);
+  double total = 0;
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    div[static_cast<std::size_t>(mesh_.owner[f])] += flux_[f];
+    div[static_cast<std::size_t>(mesh_.neighbour[f])] -= flux_[f];
+    total += std::abs(flux_[f]);
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    div[static_cast<std::size_t>(mesh_.boundary_owner[f])] += bflux_[f];
+    total += std::abs(bflux_[f]);
+  }
+  double s = 0;
+  for (const double d : div) s += std::abs(d);
+  return s / (total + kTiny);
+}
+
+double FlowSolver::courant(double dt) const {
+  std::vector<double> out(mesh_.cells(), 0.0);
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const double F = std::abs(flux_[f] - gflux_[f]);
+    out[static_cast<std::size_t>(mesh_.owner[f])] += F;
+    out[static_cast<std::size_t>(mesh_.neighbour[f])] += F;
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+    out[static_cast<std::size_t>(mesh_.boundary_owner[f])] += std::abs(bflux_[f] - bgflux_[f]);
+  double c = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) c = std::max(c, 0.5 * out[i] * dt / J_[i]);
+  return c;
+}
+
+StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
+  if (!(dt > 0)) throw std::runtime_error("flow solver: time step must be positive");
+  steady_ = false;
+  // Shift the time levels.
+  have_old2_ = steps_ > 0;
+  u_old2_ = u_old_;
+  u_old_ = u_;
+  J_old2_ = J_old_;
+  J_old_ = J_;
+  flux_old2_ = flux_old_;
+  flux_old_ = flux_;
+  area_old2_ = area_old_;
+  area_old_ = mesh_.area;
+  if (new_grid) {
+    move_grid(dt, *new_grid);
+  } else {
+    std::fill(gflux_.begin(), gflux_.end(), 0.0);
+    std::fill(bgflux_.begin(), bgflux_.end(), 0.0);
+    std::fill(bgrid_velocity_.begin(), bgrid_velocity_.end(), Eigen::Vector3d::Zero());
+    points_old2_ = mesh_.points;
+  }
+  update_boundary_values();
+  StepStats s;
+  if (settings_.algorithm == Algorithm::Piso) {
+    assemble_momentum(dt, false);
+    s.momentum_residual = solve_momentum();
+    for (int corr = 0; corr < settings_.piso_correctors; ++corr) {
+      const double r = correct_pressure(dt, false, s.pressure_iterations);
+      if (corr == 0) s.pressure_residual = r;
+    }
+    s.iterations = 1;
+    s.converged = true;
+  } else {
+    for (s.iterations = 1; s.iterations <= settings_.outer_iterations; ++s.iterations) {
+      u_prev_ = u_;
+      flux_prev_ = flux_;
+      assemble_momentum(dt, true);
+      s.momentum_residual = solve_momentum();
+      s.pressure_residual = correct_pressure(dt, true, s.pressure_iterations);
+      if (std::max(s.momentum_residual, s.pressure_residual) < settings_.outer_tolerance) {
+        s.converged = true;
+        break;
+      }
+    }
+    s.iterations = std::min(s.iterations, settings_.outer_iterations);
+  }
+  ++steps_;
+  s.continuity_error = continuity_error();
+  s.courant = courant(dt);
+  return s;
+}
+
+StepStats FlowSolver::solve_steady(int max_iterations, double tolerance) {
+  steady_ = true;
+  StepStats s;
+  for (s.iterations = 1; s.iterations <= max_iterations; ++s.iterations) {
+    u_prev_ = u_;
+    flux_prev_ = flux_;
+    assemble_momentum(1.0, true);
+    s.momentum_residual = solve_momentum();
+    s.pressure_residual = correct_pressure(1.0, true, s.pressure_iterations);
+    if (std::max(s.momentum_residual, s.pressure_residual) < tolerance) {
+      s.converged = true;
+      break;
+    }
+  }
+  s.iterations = std::min(s.iterations, max_iterations);
+  s.continuity_error = continuity_error();
+  return s;
+}
+
+Eigen::Vector3d FlowSolver::patch_force(const std::string& name) const {
+  const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
+  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (std::size_t f = it->start; f < it->start + it->size; ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh_.boundary_area[f];
+    const double dn = (mesh_.boundary_centre[f] - mesh_.centre[P]).dot(S) / S.norm();
+    const Eigen::Vector3d du = velocity(P) - Eigen::Vector3d(ub_[0][f], ub_[1][f], ub_[2][f]);
+    const Eigen::Vector3d tangential = du - du.dot(S.normalized()) * S.normalized();
+    F += settings_.density * (pb_[f] * S - settings_.viscosity * tangential / dn * S.norm());
+  }
+  return F;
+}
+
+std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
+  const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
+  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
+  return {pb_.begin() + static_cast<std::ptrdiff_t>(it->start), pb_.begin() + static_cast<std::ptrdiff_t>(it->start + it->size)};
+}
+
+std::vector<std::uint8_t> FlowSolver::save_state() const {
+  StateWriter w;
+  auto vec = [&](const std::vector<double>& v) { w.vector(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()))); };
+  w.u64(steps_);
+  for (int c = 0; c < 3; ++c) {
+    vec(u_[c]);
+    vec(u_old_[c]);
+  }
+  vec(p_);
+  vec(J_);
+  vec(J_old_);
+  vec(flux_);
+  vec(flux_old_);
+  vec(bflux_);
+  return w.data();
+}
+
+void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
+  StateReader r(bytes, "flow solver checkpoint");
+  auto vec = [&](std::vector<double>& v) {
+    const Eigen::VectorXd x = r.vector();
+    if (static_cast<std::size_t>(x.size()) != v.size()) throw std::runtime_error("flow solver checkpoint: wrong size");
+    std::copy(x.data(), x.data() + x.size(), v.begin());
+  };
+  steps_ = r.u64();
+  for (int c = 0; c < 3; ++c) {
+    vec(u_[c]);
+    vec(u_old_[c]);
+  }
+  vec(p_);
+  vec(J_);
+  vec(J_old_);
+  vec(flux_);
+  vec(flux_old_);
+  vec(bflux_);
+  update_boundary_values();
+}
+
+}  // namespace partita::fluid

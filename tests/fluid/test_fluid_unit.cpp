@@ -1,0 +1,128 @@
+// Flow-solver building blocks: the finite-volume mesh of a multi-block grid, the linear
+// solvers, and the geometric conservation law on a moving grid (issue 5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "partita/fluid/flow_solver.hpp"
+#include "partita/mesh/generators.hpp"
+
+namespace partita::fluid {
+namespace {
+using mesh::Boundary;
+
+mesh::Grid far_field_box(std::array<int, 3> blocks) {
+  mesh::BoxSpec box;
+  box.points = {13, 11, 9};
+  box.lengths = {1.2, 1.0, 0.8};
+  box.skew_degrees = 20;
+  box.blocks = blocks;
+  for (auto& f : box.faces) f = {Boundary::FarField, ""};
+  return mesh::box_grid(box);
+}
+
+TEST(FvMesh, CellsAreClosedAndInterfacesBecomeInteriorFaces) {
+  const auto g1 = far_field_box({1, 1, 1}), g4 = far_field_box({2, 2, 1});
+  const FvMesh a(g1), b(g4);
+  EXPECT_EQ(a.cells(), 12u * 10u * 8u);
+  EXPECT_EQ(b.cells(), a.cells());
+  EXPECT_EQ(b.faces(), a.faces());  // the block cuts are interior faces
+  EXPECT_EQ(b.boundary_faces(), a.boundary_faces());
+  // Every cell's outward area vectors sum to zero (closed), and the volumes add up.
+  std::vector<Eigen::Vector3d> sum(b.cells(), Eigen::Vector3d::Zero());
+  for (std::size_t f = 0; f < b.faces(); ++f) {
+    EXPECT_LT(b.owner[f], b.neighbour[f]);
+    if (f > 0) {
+      EXPECT_LE(b.owner[f - 1], b.owner[f]);
+    }
+    sum[static_cast<std::size_t>(b.owner[f])] += b.area[f];
+    sum[static_cast<std::size_t>(b.neighbour[f])] -= b.area[f];
+    // Area points from owner to neighbour.
+    EXPECT_GT(b.area[f].dot(b.centre[static_cast<std::size_t>(b.neighbour[f])] - b.centre[static_cast<std::size_t>(b.owner[f])]), 0.0);
+  }
+  for (std::size_t f = 0; f < b.boundary_faces(); ++f) sum[static_cast<std::size_t>(b.boundary_owner[f])] += b.boundary_area[f];
+  double total = 0;
+  for (std::size_t c = 0; c < b.cells(); ++c) {
+    EXPECT_LT(sum[c].norm(), 1e-15);
+    total += b.volume[c];
+  }
+  EXPECT_NEAR(total, 1.2 * 1.0 * 0.8, 1e-14);
+}
+
+TEST(LinearSolvers, ConjugateGradientsAndBiCgStabSolveAPoissonProblem) {
+  const FvMesh m(far_field_box({2, 1, 1}));
+  LduMatrix A;
+  A.owner = &m.owner;
+  A.neighbour = &m.neighbour;
+  A.resize(m.cells(), m.faces());
+  for (std::size_t f = 0; f < m.faces(); ++f) {
+    A.upper[f] = A.lower[f] = -1.0;
+    A.diag[static_cast<std::size_t>(m.owner[f])] += 1.0;
+    A.diag[static_cast<std::size_t>(m.neighbour[f])] += 1.0;
+  }
+  for (auto& d : A.diag) d += 0.1;
+  std::vector<double> exact(m.cells()), b, x(m.cells(), 0.0);
+  for (std::size_t c = 0; c < m.cells(); ++c) exact[c] = std::sin(3.0 * m.centre[c].x()) + m.centre[c].y();
+  A.multiply(exact, b);
+  const auto r = solve_pcg_dic(A, x, b, {1e-14, 0.0, 500});
+  EXPECT_TRUE(r.converged);
+  for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
+  // A non-symmetric perturbation for BiCGStab.
+  for (std::size_t f = 0; f < m.faces(); ++f) A.upper[f] -= 0.3;
+  for (std::size_t f = 0; f < m.faces(); ++f) A.diag[static_cast<std::size_t>(m.owner[f])] += 0.3;
+  A.multiply(exact, b);
+  std::fill(x.begin(), x.end(), 0.0);
+  const auto r2 = solve_bicgstab_dilu(A, x, b, {1e-14, 0.0, 500});
+  EXPECT_TRUE(r2.converged);
+  for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
+}
+
+// A grid whose interior points move arbitrarily every step (boundary fixed).
+mesh::Grid moved(const mesh::Grid& ref, int step) {
+  mesh::Grid g = ref;
+  for (auto& b : g.blocks)
+    for (auto& p : b.points) {
+      const double x = p.x(), y = p.y(), z = p.z();
+      const double bump = std::sin(M_PI * x / 1.2 + 0.4 * y) * std::sin(M_PI * y) * std::sin(M_PI * z / 0.8) *
+                          std::sin(M_PI * (x - 0.36397 * y) / 1.2);  // zero on the box faces (skew 20 deg)
+      const double s = 0.03 * std::sin(0.7 * step + 0.3) * bump;
+      p += Eigen::Vector3d(s, 0.7 * s, -0.5 * s);
+    }
+  return g;
+}
+
+TEST(GeometricConservation, UniformFlowStaysUniformOnAnArbitrarilyMovingGrid) {
+  const mesh::Grid ref = far_field_box({2, 1, 1});
+  const Eigen::Vector3d u0(1.0, 0.4, -0.2);
+  std::printf("scheme                      largest |u - u0| after 8 PISO steps\n");
+  for (auto scheme : {Gcl::FirstOrderImplicit, Gcl::FirstOrderAveraged, Gcl::SecondOrderImplicit, Gcl::SecondOrderAveraged,
+                      Gcl::NewGridVolume}) {
+    FlowSettings s;
+    s.algorithm = Algorithm::Piso;
+    s.gcl = scheme;
+    s.viscosity = 0.01;
+    s.pressure_solver = {1e-15, 0.0, 2000};
+    s.momentum_solver = {1e-15, 0.0, 200};
+    for (const auto& p : FvMesh(ref).patches) s.patches[p.name] = {u0, 0.0};
+    FlowSolver solver(ref, s);
+    solver.set_uniform(u0, 0.0);
+    for (int n = 1; n <= 8; ++n) {
+      const mesh::Grid g = moved(ref, n);
+      solver.step(0.01, &g);
+    }
+    double err = 0;
+    for (std::size_t c = 0; c < solver.mesh().cells(); ++c) err = std::max(err, (solver.velocity(c) - u0).norm());
+    const char* names[] = {"first-order implicit", "first-order time-averaged", "second-order implicit",
+                           "second-order time-averaged", "J from the new grid (no GCL)"};
+    std::printf("%-28s %.3e\n", names[static_cast<int>(scheme)], err);
+    if (scheme == Gcl::NewGridVolume) {
+      EXPECT_GT(err, 1e-6);
+    } else {
+      EXPECT_LT(err, 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace partita::fluid

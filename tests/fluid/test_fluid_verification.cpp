@@ -1,0 +1,157 @@
+// Flow-solver verification against published and exact solutions (issue 5).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <numeric>
+
+#include "cavity.hpp"
+
+#ifndef PARTITA_REFERENCE_DIR
+#error "PARTITA_REFERENCE_DIR must point at tests/reference"
+#endif
+
+namespace partita::fluid {
+namespace {
+using namespace testing;
+using mesh::Boundary;
+
+FlowSettings simplec(FlowSettings s) {
+  s.consistent = true;
+  s.relax_velocity = 0.9;
+  s.relax_pressure = 1.0;
+  return s;
+}
+
+// u(x = 0.5, y) at Ghia's y and v(x, y = 0.5) at Ghia's x, from a solution.
+std::vector<double> centreline_samples(const FlowSolver& s, int n, const GhiaTable& g) {
+  GhiaTable probe = g;
+  std::vector<double> out;
+  for (std::size_t k = 0; k < g.u_vertical.size() + g.v_horizontal.size(); ++k) {
+    GhiaTable one;
+    const bool is_u = k < g.u_vertical.size();
+    // A one-point table whose reference value is 0: the "error" is the sampled value.
+    if (is_u) {
+      one.u_vertical = {{g.u_vertical[k].first, 0.0}};
+    } else {
+      one.v_horizontal = {{g.v_horizontal[k - g.u_vertical.size()].first, 0.0}};
+    }
+    const auto e = compare_with_ghia(s, n, one);
+    out.push_back(is_u ? e.u_error : e.v_error);
+  }
+  return out;
+}
+
+TEST(Cavity, Re100SteadyMatchesGhiaAndConvergesWithRefinement) {
+  const auto ghia = read_ghia(std::string(PARTITA_REFERENCE_DIR) + "/ghia1982-cavity-re100.csv");
+  std::vector<std::vector<double>> samples;
+  for (int n : {16, 32, 64}) {
+    FlowSolver s(cavity_grid(n), simplec(cavity_settings()));
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto st = s.solve_steady(6000, 1e-7);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto e = compare_with_ghia(s, n, ghia);
+    std::printf("cavity %dx%d: %d SIMPLEC iterations (%.1f s); |u - Ghia| max %.4f rms %.4f; |v - Ghia| max %.4f rms %.4f\n",
+                n, n, st.iterations, secs, e.u_error, e.u_rms, e.v_error, e.v_rms);
+    EXPECT_TRUE(st.converged) << n;
+    EXPECT_LT(st.continuity_error, 1e-8);
+    if (n == 64) {
+      EXPECT_LT(e.u_error, 0.01);
+      EXPECT_LT(e.v_error, 0.01);
+    }
+    samples.push_back(centreline_samples(s, n, ghia));
+  }
+  // Self-convergence: the change between successive grids shrinks (second order: about 4x).
+  auto change = [&](std::size_t a, std::size_t b) {
+    double m = 0;
+    for (std::size_t k = 0; k < samples[a].size(); ++k) m = std::max(m, std::abs(samples[a][k] - samples[b][k]));
+    return m;
+  };
+  const double c1 = change(0, 1), c2 = change(1, 2);
+  std::printf("largest change of the centreline samples: 16->32 %.4f, 32->64 %.4f (ratio %.2f)\n", c1, c2, c1 / c2);
+  EXPECT_GT(c1 / c2, 2.5);
+}
+
+// Plane Poiseuille flow: fully developed u = 6 U y (1 - y) / H^2 far from the inlet.
+double poiseuille_error(double skew, int blocks, int ny) {
+  mesh::BoxSpec box;
+  box.points = {6 * ny + 1, ny + 1, 2};
+  box.lengths = {6.0, 1.0, 0.1};
+  box.skew_degrees = skew;
+  box.blocks = {blocks, 1, 1};
+  box.faces = {{{Boundary::Inlet, "in"}, {Boundary::Outlet, "out"}, {Boundary::Wall, "bottom"}, {Boundary::Wall, "top"},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  FlowSettings s;
+  s.viscosity = 0.1;  // Re = 10: developed after about one channel height
+  s.relax_velocity = 0.7;
+  s.relax_pressure = 0.3;
+  s.non_orthogonal_correctors = 1;
+  s.patches["in"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+  const auto grid = mesh::box_grid(box);
+  FlowSolver f(grid, s);
+  const auto st = f.solve_steady(4000, 1e-6);
+  EXPECT_TRUE(st.converged) << "skew " << skew << " blocks " << blocks << ": " << st.iterations << " iterations";
+  const auto& m = f.mesh();
+  const double shear = std::tan(skew * M_PI / 180.0);
+  double err = 0;
+  for (std::size_t c = 0; c < m.cells(); ++c) {
+    const double x = m.centre[c].x() - m.centre[c].y() * shear, y = m.centre[c].y();
+    if (std::abs(x - 3.0) < 1.0 / ny) err = std::max(err, std::abs(f.velocity(c).x() - 6 * y * (1 - y)) / 1.5);
+  }
+  return err;
+}
+
+TEST(Poiseuille, ParabolicProfileOnASkewedGridAndAcrossABlockInterface) {
+  const double straight = poiseuille_error(0.0, 1, 40), skewed = poiseuille_error(30.0, 1, 40),
+               two_blocks = poiseuille_error(30.0, 2, 40);
+  std::printf("Poiseuille, 40 cells across: largest error / u_max: orthogonal %.5f, skewed 30 deg %.5f, skewed, two blocks %.5f\n",
+              straight, skewed, two_blocks);
+  EXPECT_LT(skewed, 1e-3);
+  EXPECT_LT(two_blocks, 1e-3);
+  EXPECT_NEAR(two_blocks, skewed, 1e-9);  // the interface costs nothing
+}
+
+// The steady cavity by iterated SIMPLE in time: from the steady state reached with
+// dt = 1, continue with dt = 0.1 and 0.01. Rhie-Chow's original interpolation moves to a
+// dt-dependent state; the time-step-independent variant (seed eq. 3-67) keeps it to
+// within the non-uniformity of 1/a_P across the faces (it interpolates HbyA per cell; the
+// exact form with face-averaged a_P is not built yet, docs/fluid.md).
+TEST(Cavity, TimeStepIndependentInterpolationRemovesMostOfTheTimeStepDependence) {
+  const int n = 16;
+  for (auto interpolation : {Interpolation::TimeStepIndependent, Interpolation::RhieChow}) {
+    FlowSettings s = cavity_settings();
+    s.interpolation = interpolation;
+    s.outer_iterations = 500;
+    s.outer_tolerance = 1e-11;
+    FlowSolver f(cavity_grid(n), s);
+    for (int k = 0; k < 200; ++k) f.step(1.0);
+    const std::vector<double> p1 = f.pressure();
+    auto centred = [](std::vector<double> p) {
+      const double mean = std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size());
+      for (auto& x : p) x -= mean;
+      return p;
+    };
+    double deviation[2] = {0, 0};
+    static double tsi_deviation = 0;  // set by the first pass
+    int idx = 0;
+    for (double dt : {0.1, 0.01}) {
+      FlowSolver g = f;
+      for (int k = 0; k < 20; ++k) g.step(dt);
+      const auto a = centred(p1), b = centred(g.pressure());
+      for (std::size_t c = 0; c < a.size(); ++c) deviation[idx] = std::max(deviation[idx], std::abs(a[c] - b[c]));
+      ++idx;
+    }
+    const bool tsi = interpolation == Interpolation::TimeStepIndependent;
+    std::printf("%s: largest pressure change from the dt = 1 steady state: dt = 0.1 %.2e, dt = 0.01 %.2e\n",
+                tsi ? "time-step-independent" : "original Rhie-Chow", deviation[0], deviation[1]);
+    if (tsi) {
+      tsi_deviation = std::max(deviation[0], deviation[1]);
+    } else {
+      EXPECT_GT(deviation[1], 1e-2);
+      EXPECT_LT(50.0 * tsi_deviation, std::max(deviation[0], deviation[1]));  // at least 50 x smaller
+    }
+  }
+}
+
+}  // namespace
+}  // namespace partita::fluid
