@@ -602,41 +602,24 @@ std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
   return {pb_.begin() + static_cast<std::ptrdiff_t>(it->start), pb_.begin() + static_cast<std::ptrdiff_t>(it->start + it->size)};
 }
 
+
 std::vector<std::uint8_t> FlowSolver::save_state() const {
   StateWriter w;
-  auto vec = [&](const std::vector<double>& v) { w.vector(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()))); };
   w.u64(steps_);
-  for (int c = 0; c < 3; ++c) {
-    vec(u_[c]);
-    vec(u_old_[c]);
-  }
-  vec(p_);
-  vec(J_);
-  vec(J_old_);
-  vec(flux_);
-  vec(flux_old_);
-  vec(bflux_);
+  for (const auto* v : checkpoint_fields(*this))
+    w.vector(Eigen::Map<const Eigen::VectorXd>(v->data(), static_cast<Eigen::Index>(v->size())));
   return w.data();
 }
 
 void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
   StateReader r(bytes, "flow solver checkpoint");
-  auto vec = [&](std::vector<double>& v) {
-    const Eigen::VectorXd x = r.vector();
-    if (static_cast<std::size_t>(x.size()) != v.size()) throw std::runtime_error("flow solver checkpoint: wrong size");
-    std::copy(x.data(), x.data() + x.size(), v.begin());
-  };
   steps_ = r.u64();
-  for (int c = 0; c < 3; ++c) {
-    vec(u_[c]);
-    vec(u_old_[c]);
+  for (auto* v : checkpoint_fields(*this)) {
+    const Eigen::VectorXd x = r.vector();
+    if (static_cast<std::size_t>(x.size()) != v->size()) throw std::runtime_error("flow solver checkpoint: wrong size");
+    std::copy(x.data(), x.data() + x.size(), v->begin());
   }
-  vec(p_);
-  vec(J_);
-  vec(J_old_);
-  vec(flux_);
-  vec(flux_old_);
-  vec(bflux_);
+  if (!r.at_end()) throw std::runtime_error("flow solver checkpoint: unexpected data at the end");
   update_boundary_values();
 }
 

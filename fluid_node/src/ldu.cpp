@@ -83,16 +83,25 @@ void precondition(const LduMatrix& A, const std::vector<double>& rD, const std::
     w[on] -= rD[on] * A.upper[f] * w[nn];
   }
 }
+// Residual r = b - A x, its normalization and the initial SolveResult.
+SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r,
+                  double& scale) {
+  std::vector<double> Ax;
+  A.multiply(x, Ax);
+  r.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) r[i] = b[i] - Ax[i];
+  scale = normalization(A, x, b, Ax);
+  SolveResult res;
+  res.initial_residual = res.final_residual = sum_abs(r) / scale;
+  return res;
+}
 }  // namespace
 
 SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
   const std::size_t N = x.size();
-  std::vector<double> r(N), w(N), p(N, 0.0), q(N), Ax;
-  A.multiply(x, Ax);
-  for (std::size_t i = 0; i < N; ++i) r[i] = b[i] - Ax[i];
-  const double scale = normalization(A, x, b, Ax);
-  SolveResult res;
-  res.initial_residual = res.final_residual = sum_abs(r) / scale;
+  std::vector<double> r, w(N), p(N, 0.0), q(N);
+  double scale = 1;
+  SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
   const auto rD = incomplete_diagonal(A);
   double rho_old = 1.0;
@@ -121,12 +130,9 @@ SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std:
 SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b,
                                 const SolverControl& c) {
   const std::size_t N = x.size();
-  std::vector<double> r(N), r0(N), p(N, 0.0), v(N, 0.0), y(N), s(N), z(N), t(N), Ax;
-  A.multiply(x, Ax);
-  for (std::size_t i = 0; i < N; ++i) r[i] = b[i] - Ax[i];
-  const double scale = normalization(A, x, b, Ax);
-  SolveResult res;
-  res.initial_residual = res.final_residual = sum_abs(r) / scale;
+  std::vector<double> r, r0, p(N, 0.0), v(N, 0.0), y(N), s(N), z(N), t(N);
+  double scale = 1;
+  SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
   const auto rD = incomplete_diagonal(A);
   r0 = r;

@@ -88,7 +88,13 @@ class FlowSolver {
   void restore_state(const std::vector<std::uint8_t>& state);
 
  private:
-  struct Momentum;
+  // The time-integration state a checkpoint holds (backward-Euler levels), for both
+  // save_state (const) and restore_state.
+  template <typename Self>
+  static auto checkpoint_fields(Self& s) {
+    return std::vector{&s.u_[0], &s.u_[1], &s.u_[2], &s.u_old_[0], &s.u_old_[1], &s.u_old_[2],
+                       &s.p_,    &s.J_,    &s.J_old_, &s.flux_,   &s.flux_old_, &s.bflux_};
+  }
   void move_grid(double dt, const mesh::Grid& grid);
   void update_boundary_values();
   void gradient(const std::vector<double>& phi, const std::vector<double>& boundary, std::vector<Eigen::Vector3d>& g) const;
