@@ -124,5 +124,29 @@ TEST(GeometricConservation, UniformFlowStaysUniformOnAnArbitrarilyMovingGrid) {
   }
 }
 
+
+TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
+  mesh::BoxSpec box;
+  box.points = {9, 9, 2};
+  box.lengths = {1.0, 1.0, 0.125};
+  box.faces = {{{Boundary::Wall, "left"}, {Boundary::Wall, "right"}, {Boundary::Wall, "bottom"}, {Boundary::Lid, "lid"},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  FlowSettings s;
+  s.algorithm = Algorithm::Piso;
+  s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+  FlowSolver f(mesh::box_grid(box), s);
+  for (int n = 0; n < 3; ++n) f.step(0.05);
+  const auto saved = f.save_state();
+  f.step(0.05);
+  const auto once = f.pressure();
+  f.step(0.05);  // move on, then go back
+  f.restore_state(saved);
+  f.step(0.05);
+  EXPECT_EQ(f.pressure(), once);
+  auto bad = saved;
+  bad.resize(bad.size() - 8);
+  EXPECT_THROW(f.restore_state(bad), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace partita::fluid
