@@ -341,41 +341,66 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   const std::size_t N = mesh_.cells(), F = mesh_.faces();
   const double rho = settings_.density;
   compute_hbya();
-  // Predicted face fluxes: interpolated HbyA (the Rhie-Chow form), plus for the
-  // time-step-independent variant the old levels' flux differences (seed eq. 3-67) and
-  // the under-relaxation term, so that a converged solution depends on neither.
-  std::vector<double> phi(F);
+  // Predicted face fluxes phi and the face coefficient (V/a_P)_f of the pressure term.
+  //  - Rhie-Chow: phi = interp(HbyA) . S, (V/a_P)_f = interp(V/a_P).
+  //  - time-step independent (seed eq. 3-67, Choi 1999): the parts of H that carry the
+  //    old time levels and the under-relaxation, c u^old, are replaced on the face by
+  //    interp(c) times the old face flux, and the face uses face-averaged a_P:
+  //    phi = [interp(H - sum c u^old) . S + sum interp(c) phi^old] / interp(a_P). At a
+  //    converged state the time and relaxation terms then cancel exactly, so the fixed
+  //    point depends on neither dt nor the relaxation factor.
   const bool tsi = settings_.interpolation == Interpolation::TimeStepIndependent;
+  std::vector<double> phi(F), rAUf(F);
+  std::vector<double> c1(N, 0.0), c2(N, 0.0), cr(N, 0.0);
+  if (tsi) {
+    for (std::size_t c = 0; c < N; ++c) {
+      if (transient()) {
+        c1[c] = time_coefficient_ * rho * J_old_[c] / dt;
+        c2[c] = time_coefficient_old_ * rho * J_old2_[c] / dt;
+      }
+      if (relax) cr[c] = (1 - settings_.relax_velocity) * A_.diag[c];
+    }
+  }
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const double w = mesh_.weight[f];
     const Eigen::Vector3d& S = mesh_.area[f];
+    auto face = [&](const std::vector<double>& q) { return w * q[o] + (1 - w) * q[n]; };
+    if (!tsi) {
+      Eigen::Vector3d h;
+      for (int c = 0; c < 3; ++c) h(c) = w * hbya_[c][o] + (1 - w) * hbya_[c][n];
+      phi[f] = h.dot(S);
+      rAUf[f] = face(rAU_);
+      continue;
+    }
+    // H without the old-level and relaxation sources, per cell, interpolated.
     Eigen::Vector3d h;
-    for (int c = 0; c < 3; ++c) h(c) = w * hbya_[c][o] + (1 - w) * hbya_[c][n];
-    phi[f] = h.dot(S);
-    if (tsi && transient()) {
-      auto interp = [&](const std::array<std::vector<double>, 3>& v, const Eigen::Vector3d& area) {
-        Eigen::Vector3d x;
-        for (int c = 0; c < 3; ++c) x(c) = w * v[c][o] + (1 - w) * v[c][n];
-        return x.dot(area);
+    for (int c = 0; c < 3; ++c) {
+      auto rest = [&](std::size_t i) {
+        return A_.diag[i] * hbya_[c][i] - c1[i] * u_old_[c][i] - c2[i] * u_old2_[c][i] - cr[i] * u_prev_[c][i];
       };
-      const double ratio_o = rho * J_old_[o] / dt / A_.diag[o], ratio_n = rho * J_old_[n] / dt / A_.diag[n];
-      const double ratio = w * ratio_o + (1 - w) * ratio_n;
-      phi[f] += time_coefficient_ * ratio * (flux_old_[f] - interp(u_old_, area_old_[f]));
-      if (time_coefficient_old_ != 0.0) {
-        const double r2 = w * rho * J_old2_[o] / dt / A_.diag[o] + (1 - w) * rho * J_old2_[n] / dt / A_.diag[n];
-        phi[f] += time_coefficient_old_ * r2 * (flux_old2_[f] - interp(u_old2_, area_old2_[f]));
-      }
+      h(c) = w * rest(o) + (1 - w) * rest(n);
     }
-    if (tsi && relax) {
-      Eigen::Vector3d x;
-      for (int c = 0; c < 3; ++c) x(c) = w * u_prev_[c][o] + (1 - w) * u_prev_[c][n];
-      phi[f] += (1 - settings_.relax_velocity) * (flux_prev_[f] - x.dot(S));
+    // Old fluxes carried to the current face area (moving grids), as the current flux is.
+    auto carried = [&](const std::vector<double>& flux, const std::array<std::vector<double>, 3>& u,
+                       const Eigen::Vector3d& area) {
+      Eigen::Vector3d uf;
+      for (int c = 0; c < 3; ++c) uf(c) = w * u[c][o] + (1 - w) * u[c][n];
+      return flux[f] + uf.dot(S - area);
+    };
+    const double a_f = face(A_.diag);
+    double num = h.dot(S);
+    if (transient()) {
+      num += face(c1) * carried(flux_old_, u_old_, area_old_[f]);
+      if (time_coefficient_old_ != 0.0) num += face(c2) * carried(flux_old2_, u_old2_, area_old2_[f]);
     }
+    if (relax) num += face(cr) * flux_prev_[f];
+    phi[f] = num / a_f;
+    rAUf[f] = face(mesh_.volume) / a_f;
   }
   // SIMPLEC: the pressure equation with V / (a_P - sum a_nb) instead of V / a_P; the
   // difference of the two times the current pressure gradient moves into HbyA.
-  std::vector<double> rA = rAU_;
+  std::vector<double> rA = rAU_, rAf = rAUf;
   if (relax && settings_.consistent) {
     std::vector<double> rowsum(N, 0.0);
     for (std::size_t f = 0; f < F; ++f) {
@@ -386,9 +411,12 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const double w = mesh_.weight[f];
+      rAf[f] = tsi ? (w * mesh_.volume[o] + (1 - w) * mesh_.volume[n]) /
+                         (w * (A_.diag[o] + rowsum[o]) + (1 - w) * (A_.diag[n] + rowsum[n]))
+                   : w * rA[o] + (1 - w) * rA[n];
       const Eigen::Vector3d& S = mesh_.area[f];
       const double k = S.squaredNorm() / S.dot(mesh_.centre[n] - mesh_.centre[o]);
-      phi[f] += (w * (rA[o] - rAU_[o]) + (1 - w) * (rA[n] - rAU_[n])) * k * (p_[n] - p_[o]);
+      phi[f] += (rAf[f] - rAUf[f]) * k * (p_[n] - p_[o]);
     }
     std::vector<Eigen::Vector3d> gp0;
     gradient(p_, pb_, gp0);
@@ -411,8 +439,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const Eigen::Vector3d& S = mesh_.area[f];
     const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
-    const double rAUf = mesh_.weight[f] * rA[o] + (1 - mesh_.weight[f]) * rA[n];
-    coef[f] = rAUf * S.squaredNorm() / S.dot(d);
+    coef[f] = rAf[f] * S.squaredNorm() / S.dot(d);
     L.diag[o] += coef[f];
     L.diag[n] += coef[f];
     L.upper[f] = L.lower[f] = -coef[f];
@@ -435,9 +462,8 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const Eigen::Vector3d& S = mesh_.area[f];
       const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
-      const double rAUf = mesh_.weight[f] * rA[o] + (1 - mesh_.weight[f]) * rA[n];
       const Eigen::Vector3d cross = S - S.squaredNorm() / S.dot(d) * d;
-      phi_star[f] -= rAUf * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
+      phi_star[f] -= rAf[f] * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
     }
     std::fill(rhs.begin(), rhs.end(), 0.0);
     for (std::size_t f = 0; f < F; ++f) {

@@ -115,11 +115,10 @@ TEST(Poiseuille, ParabolicProfileOnASkewedGridAndAcrossABlockInterface) {
 }
 
 // The steady cavity by iterated SIMPLE in time: from the steady state reached with
-// dt = 1, continue with dt = 0.1 and 0.01. Rhie-Chow's original interpolation moves to a
-// dt-dependent state; the time-step-independent variant (seed eq. 3-67) keeps it to
-// within the non-uniformity of 1/a_P across the faces (it interpolates HbyA per cell; the
-// exact form with face-averaged a_P is not built yet, docs/fluid.md).
-TEST(Cavity, TimeStepIndependentInterpolationRemovesMostOfTheTimeStepDependence) {
+// dt = 1, continue with dt = 0.1 and 0.01. The time-step-independent interpolation keeps
+// that state (its fixed point does not depend on dt); Rhie-Chow's original moves to a
+// dt-dependent one.
+TEST(Cavity, TimeStepIndependentInterpolationGivesTheSamePressureForAnyTimeStep) {
   const int n = 16;
   for (auto interpolation : {Interpolation::TimeStepIndependent, Interpolation::RhieChow}) {
     FlowSettings s = cavity_settings();
@@ -135,7 +134,6 @@ TEST(Cavity, TimeStepIndependentInterpolationRemovesMostOfTheTimeStepDependence)
       return p;
     };
     double deviation[2] = {0, 0};
-    static double tsi_deviation = 0;  // set by the first pass
     int idx = 0;
     for (double dt : {0.1, 0.01}) {
       FlowSolver g = f;
@@ -148,10 +146,9 @@ TEST(Cavity, TimeStepIndependentInterpolationRemovesMostOfTheTimeStepDependence)
     std::printf("%s: largest pressure change from the dt = 1 steady state: dt = 0.1 %.2e, dt = 0.01 %.2e\n",
                 tsi ? "time-step-independent" : "original Rhie-Chow", deviation[0], deviation[1]);
     if (tsi) {
-      tsi_deviation = std::max(deviation[0], deviation[1]);
+      EXPECT_LT(std::max(deviation[0], deviation[1]), 1e-6);
     } else {
       EXPECT_GT(deviation[1], 1e-2);
-      EXPECT_LT(50.0 * tsi_deviation, std::max(deviation[0], deviation[1]));  // at least 50 x smaller
     }
   }
 }
