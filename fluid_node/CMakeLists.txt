@@ -1,4 +1,8 @@
-add_library(partita_fluid STATIC src/fv_mesh.cpp src/ldu.cpp src/flow_solver.cpp)
+add_library(partita_fluid STATIC src/fv_mesh.cpp src/ldu.cpp src/flow_solver.cpp src/fluid_node_solver.cpp)
 target_include_directories(partita_fluid PUBLIC include)
 target_link_libraries(partita_fluid PUBLIC partita_mesh)
 target_compile_options(partita_fluid PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(fluid_node fluid_node.cpp)
+target_link_libraries(fluid_node PRIVATE partita_fluid)
+target_compile_options(fluid_node PRIVATE ${PARTITA_WARNINGS})

@@ -60,13 +60,14 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(gr
   A_.resize(N, F);
   for (const auto& p : mesh_.patches) {
     const bool needs_value = p.kind == Boundary::Lid || p.kind == Boundary::Inlet || p.kind == Boundary::FarField;
-    if (needs_value && !settings_.patches.count(p.name))
+    if (needs_value && !settings_.patches.count(p.name) && !settings_.patches.count(mesh::boundary_name(p.kind)))
       throw std::runtime_error(fmt::format("flow solver: patch '{}' ({}) needs a velocity", p.name, mesh::boundary_name(p.kind)));
     if (p.kind == Boundary::Periodic) throw std::runtime_error(fmt::format("flow solver: periodic patch '{}' is not supported yet", p.name));
   }
   for (const auto& [name, value] : settings_.patches)
-    if (std::none_of(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; }))
-      throw std::runtime_error(fmt::format("flow solver: no patch named '{}' in the grid", name));
+    if (std::none_of(mesh_.patches.begin(), mesh_.patches.end(),
+                     [&](const Patch& p) { return p.name == name || name == mesh::boundary_name(p.kind); }))
+      throw std::runtime_error(fmt::format("flow solver: no patch named '{}' (nor of that kind) in the grid", name));
   update_boundary_values();
 }
 
@@ -86,7 +87,8 @@ void FlowSolver::update_boundary_values() {
   // fixed-velocity faces. Walls move with the grid: their flux is the grid flux.
   for (std::size_t pi = 0; pi < mesh_.patches.size(); ++pi) {
     const Patch& patch = mesh_.patches[pi];
-    const auto it = settings_.patches.find(patch.name);
+    auto it = settings_.patches.find(patch.name);
+    if (it == settings_.patches.end()) it = settings_.patches.find(mesh::boundary_name(patch.kind));  // by kind
     const PatchValue value = it == settings_.patches.end() ? PatchValue{} : it->second;
     for (std::size_t f = patch.start; f < patch.start + patch.size; ++f) {
       const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
@@ -337,7 +339,7 @@ void FlowSolver::compute_hbya() {
   }
 }
 
-double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iterations) {
+double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iterations, bool final) {
   const std::size_t N = mesh_.cells(), F = mesh_.faces();
   const double rho = settings_.density;
   compute_hbya();
@@ -480,7 +482,9 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
       rhs[0] += Lp.diag[0] * 0.0;
       Lp.diag[0] *= 2.0;
     }
-    const auto r = solve_pcg_dic(Lp, p_new, rhs, settings_.pressure_solver);
+    SolverControl control = settings_.pressure_solver;
+    if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
+    const auto r = solve_pcg_dic(Lp, p_new, rhs, control);
     check_finite(r.final_residual, "pressure");
     linear_iterations += r.iterations;
     if (pass == 0) initial = r.initial_residual;
@@ -563,7 +567,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
     assemble_momentum(dt, false);
     s.momentum_residual = solve_momentum();
     for (int corr = 0; corr < settings_.piso_correctors; ++corr) {
-      const double r = correct_pressure(dt, false, s.pressure_iterations);
+      const double r = correct_pressure(dt, false, s.pressure_iterations, corr + 1 == settings_.piso_correctors);
       if (corr == 0) s.pressure_residual = r;
     }
     s.iterations = 1;
@@ -607,19 +611,38 @@ StepStats FlowSolver::solve_steady(int max_iterations, double tolerance) {
   return s;
 }
 
-Eigen::Vector3d FlowSolver::patch_force(const std::string& name) const {
+std::vector<Eigen::Vector3d> FlowSolver::face_forces(const std::string& name) const {
   const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
   if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
-  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> out;
   for (std::size_t f = it->start; f < it->start + it->size; ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     const Eigen::Vector3d& S = mesh_.boundary_area[f];
     const double dn = (mesh_.boundary_centre[f] - mesh_.centre[P]).dot(S) / S.norm();
     const Eigen::Vector3d du = velocity(P) - Eigen::Vector3d(ub_[0][f], ub_[1][f], ub_[2][f]);
     const Eigen::Vector3d tangential = du - du.dot(S.normalized()) * S.normalized();
-    F += settings_.density * (pb_[f] * S - settings_.viscosity * tangential / dn * S.norm());
+    out.push_back(pb_[f] * S + settings_.viscosity * tangential / dn * S.norm());  // pressure, and the shear dragging the wall
   }
+  return out;
+}
+
+Eigen::Vector3d FlowSolver::patch_force(const std::string& name) const {
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (const auto& f : face_forces(name)) F += f;
   return F;
+}
+
+double FlowSolver::diffusion_number(double dt) const {
+  std::vector<double> sum(mesh_.cells(), 0.0);
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double k = mesh_.area[f].squaredNorm() / mesh_.area[f].dot(mesh_.centre[n] - mesh_.centre[o]);
+    sum[o] += k;
+    sum[n] += k;
+  }
+  double d = 0;
+  for (std::size_t c = 0; c < sum.size(); ++c) d = std::max(d, settings_.viscosity / settings_.density * dt * sum[c] / mesh_.volume[c]);
+  return d;
 }
 
 std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
@@ -634,6 +657,8 @@ std::vector<std::uint8_t> FlowSolver::save_state() const {
   w.u64(steps_);
   for (const auto* v : checkpoint_fields(*this))
     w.vector(Eigen::Map<const Eigen::VectorXd>(v->data(), static_cast<Eigen::Index>(v->size())));
+  // The grid of this time level: the next step's grid motion starts from it.
+  w.vector(Eigen::Map<const Eigen::VectorXd>(mesh_.points[0].data(), static_cast<Eigen::Index>(3 * mesh_.points.size())));
   return w.data();
 }
 
@@ -645,7 +670,12 @@ void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
     if (static_cast<std::size_t>(x.size()) != v->size()) throw std::runtime_error("flow solver checkpoint: wrong size");
     std::copy(x.data(), x.data() + x.size(), v->begin());
   }
-  if (!r.at_end()) throw std::runtime_error("flow solver checkpoint: unexpected data at the end");
+  const Eigen::VectorXd xyz = r.vector();
+  if (static_cast<std::size_t>(xyz.size()) != 3 * mesh_.points.size() || !r.at_end())
+    throw std::runtime_error("flow solver checkpoint: wrong size");
+  std::vector<Eigen::Vector3d> pts(mesh_.points.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = xyz.segment<3>(static_cast<Eigen::Index>(3 * i));
+  if (pts != mesh_.points) mesh_.update_geometry(pts);
   update_boundary_values();
 }
 

@@ -185,6 +185,12 @@ void FvMesh::update_geometry(const mesh::Grid& g) {
   compute_geometry();
 }
 
+void FvMesh::update_geometry(const std::vector<Eigen::Vector3d>& new_points) {
+  if (new_points.size() != points.size()) throw std::runtime_error("fluid mesh: wrong number of points");
+  points = new_points;
+  compute_geometry();
+}
+
 void FvMesh::compute_geometry() {
   const std::size_t nc = cell_points_.size();
   centre.assign(nc, Eigen::Vector3d::Zero());

@@ -38,7 +38,7 @@ struct PatchValue {
 };
 
 struct FlowSettings {
-  double density = 1.0, viscosity = 0.01;
+  double density = 1.0, viscosity = 0.01;  // rho [kg/m^3], dynamic viscosity mu [Pa s]
   Algorithm algorithm = Algorithm::Simple;
   int piso_correctors = 4;
   int outer_iterations = 100;          // SIMPLE iterations per time step (at most)
@@ -50,8 +50,10 @@ struct FlowSettings {
   Gcl gcl = Gcl::FirstOrderImplicit;
   int non_orthogonal_correctors = 0;   // extra pressure solves per corrector
   SolverControl momentum_solver{1e-12, 0.01, 200};
-  SolverControl pressure_solver{1e-12, 0.01, 2000};
-  std::map<std::string, PatchValue> patches;  // by patch name
+  SolverControl pressure_solver{1e-10, 0.01, 2000};  // the last PISO corrector ignores `relative`
+  // By patch name, or by kind ("far-field", "inlet", ...) for every patch of that kind
+  // without an entry of its own.
+  std::map<std::string, PatchValue> patches;
 };
 
 struct StepStats {
@@ -79,8 +81,12 @@ class FlowSolver {
   const std::vector<double>& pressure() const { return p_; }
   const std::vector<double>& flux() const { return flux_; }
   const std::vector<double>& volumes() const { return J_; }
-  // Pressure and viscous force on a patch [N] (density times the kinematic quantities).
+  // Pressure and viscous force of the fluid on a patch [N] (p is the static pressure, not
+  // divided by the density; viscosity is the dynamic viscosity).
   Eigen::Vector3d patch_force(const std::string& patch) const;
+  std::vector<Eigen::Vector3d> face_forces(const std::string& patch) const;  // per face, face order
+  // Largest cell diffusion number nu dt sum_f |S|^2/(S.d) / V (METHOD.md §9).
+  double diffusion_number(double dt) const;
   // Pressure at the faces of a patch, in face order.
   std::vector<double> patch_pressure(const std::string& patch) const;
 
@@ -101,7 +107,7 @@ class FlowSolver {
   void assemble_momentum(double dt, bool relax);
   double solve_momentum();
   // One pressure solution from the current momentum matrix; corrects flux, u and p.
-  double correct_pressure(double dt, bool relax, int& linear_iterations);
+  double correct_pressure(double dt, bool relax, int& linear_iterations, bool final = false);
   void compute_hbya();
   double continuity_error() const;
   double courant(double dt) const;

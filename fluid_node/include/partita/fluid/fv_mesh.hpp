@@ -27,6 +27,7 @@ class FvMesh {
   explicit FvMesh(const mesh::Grid& grid);
   // New point positions, same topology: recomputes areas, centres and volumes.
   void update_geometry(const mesh::Grid& grid);
+  void update_geometry(const std::vector<Eigen::Vector3d>& points);  // flat, as `points`
 
   std::size_t cells() const { return volume.size(); }
   std::size_t faces() const { return owner.size(); }

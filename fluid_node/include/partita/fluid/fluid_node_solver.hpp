@@ -1,0 +1,54 @@
+#pragma once
+// The fluid node's solver behind the coupling contract (docs/fluid.md): the flow solver on
+// the case's multi-block grid; per step it takes the deformed grid from the mesh node
+// (VolumeMesh, when `volume_mesh` is set), advances the flow one time step (PISO, or
+// iterated SIMPLE) and writes the static pressure at the points of every wall patch
+// (SurfacePressure, `<surface_mesh>/<patch>`), with forces, coefficients, residuals and
+// Courant number as monitors, and a VTK time series.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "partita/coupling/case_file.hpp"
+#include "partita/coupling/node_runtime.hpp"
+#include "partita/fluid/flow_solver.hpp"
+#include "partita/mesh/vtk.hpp"
+
+namespace partita::fluid {
+
+// FlowSettings from nodes.<fluid>.flow and .patches (errors name the key).
+FlowSettings read_flow_settings(const CaseNode& section);
+
+class FluidNodeSolver final : public CoupledSolver {
+ public:
+  FluidNodeSolver(const CaseNode& section, const std::string& instance, const std::string& output_dir);
+  std::string role() const override { return "fluid"; }
+  std::vector<Stage> stages() const override;
+  void compute(const std::string& stage, const StepInfo& step, const FieldSet& inputs, FieldSet& outputs,
+               Monitors& monitors) override;
+  std::vector<std::uint8_t> save_state() const override;
+  void restore_state(const std::vector<std::uint8_t>& state) override;
+  std::vector<contract::SurfaceMesh> surface_meshes() const override;
+
+  const FlowSolver& flow() const { return *flow_; }
+
+ private:
+  // Point values of a wall patch from its face values (mean of the faces around a point).
+  std::vector<double> point_pressure(const Patch& patch) const;
+
+  mesh::Grid grid_;
+  std::unique_ptr<FlowSolver> flow_;
+  std::vector<const Patch*> walls_;
+  std::string surface_mesh_, volume_mesh_, output_dir_;
+  bool announce_surface_ = true;
+  double free_stream_pressure_ = 0.0, courant_limit_ = 0.0, density_ = 1.0;
+  // Coefficients: q = 0.5 rho U^2, area, length, lift and drag directions, moment centre and axis.
+  double reference_velocity_ = 1.0, reference_area_ = 1.0, reference_length_ = 1.0;
+  Eigen::Vector3d lift_direction_ = Eigen::Vector3d::UnitZ(), drag_direction_ = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d moment_centre_ = Eigen::Vector3d::Zero(), moment_axis_ = Eigen::Vector3d::UnitY();
+  int vtk_every_ = 0;
+  std::unique_ptr<mesh::PvdSeries> series_;
+  bool warned_courant_ = false;
+};
+
+}  // namespace partita::fluid

@@ -1,0 +1,77 @@
+"""The fluid node in the coupled process graph: Navier-Stokes on the mesh node's moving
+wing grid, loads through the interface node to the beam and displacements back
+(cases/wing_navier_stokes_chain.yaml); restart files and implicit-coupling iterations
+(checkpoint/restore of the flow on a moving grid); a bad case named before anything runs."""
+import copy
+import os
+import unittest
+
+import numpy as np
+import yaml
+
+import harness as h
+
+with open(os.path.join(h.ROOT, "cases", "wing_navier_stokes_chain.yaml")) as f:
+    BASE = yaml.safe_load(f)
+
+
+def deterministic(rows):
+    """Monitor rows without the wall-clock columns."""
+    keep = [k for k in rows[0].keys() if not k.endswith("_seconds")]
+    return [[r[k] for k in keep] for r in rows]
+
+
+class FluidNode(unittest.TestCase):
+    def test_chain_lifts_and_bends_the_wing_and_restarts_bit_for_bit(self):
+        tmp = h.workdir("fluid-chain")
+        case = copy.deepcopy(BASE)
+        case["time"]["steps"] = 60
+        case["run"]["checkpoint_every"] = 30
+        path = h.write_case(tmp, case)
+        full, cont = os.path.join(tmp, "full"), os.path.join(tmp, "continued")
+        with h.Netns() as ns:
+            r = h.run(path, full, ns=ns)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            r = h.run(path, cont, "--restart", os.path.join(full, "restart", "step-000030"), ns=ns)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        rows = h.read_csv(os.path.join(full, "monitors.csv"))
+        cl, tip = h.column(rows, "fluid.cl"), h.column(rows, "structure.tip_deflection")
+        self.assertGreater(cl[-1], 0.02)          # 2 degrees: positive lift ...
+        self.assertGreater(tip[-1], 0.0)          # ... bends the wing up
+        self.assertLess(h.column(rows, "fluid.continuity")[1:].max(), 1e-8)
+        self.assertLess(h.column(rows, "fluid.courant").max(), 2.0)
+        self.assertGreater(h.column(rows, "mesh.min_volume_ratio").min(), 0.5)
+        # The continued run repeats steps 31..60 bit for bit (moving grid, GCL volumes and
+        # all restored from the restart files).
+        again = h.read_csv(os.path.join(cont, "monitors.csv"))
+        self.assertEqual(again[0]["step"], "31")
+        self.assertEqual(deterministic(again), deterministic(rows[31:]))
+
+    def test_implicit_coupling_iterates_the_flow_to_convergence(self):
+        tmp = h.workdir("fluid-implicit")
+        case = copy.deepcopy(BASE)
+        case["time"]["steps"] = 8
+        case["coupling"] = {"scheme": "implicit", "order": BASE["coupling"]["order"], "predictor": "linear",
+                            "acceleration": {"method": "iqn-ils", "omega": 0.5},
+                            "convergence": {"fields": ["StructuralDisplacement/wing_beam"], "relative": 1e-8,
+                                            "max_iterations": 25, "on_max_iterations": "fail"}}
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        rows = h.read_csv(os.path.join(out, "monitors.csv"))
+        iterations = h.column(rows, "iterations")[1:]
+        self.assertTrue(np.all(iterations >= 2) and np.all(iterations < 25), iterations)
+
+    def test_a_patch_that_does_not_exist_is_named(self):
+        tmp = h.workdir("fluid-bad")
+        case = copy.deepcopy(BASE)
+        case["nodes"]["fluid"]["patches"]["farfeld"] = {"velocity": [1, 0, 0]}
+        out = os.path.join(tmp, "run")
+        r = h.run(h.write_case(tmp, case), out)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("no patch named 'farfeld'", r.stdout + r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
