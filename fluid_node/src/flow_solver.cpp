@@ -82,6 +82,23 @@ void FlowSolver::set_uniform(const Eigen::Vector3d& v, double p) {
   p_prev_ = p_;
 }
 
+void FlowSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& field) {
+  for (std::size_t c = 0; c < mesh_.cells(); ++c) {
+    const Eigen::Vector3d v = field(mesh_.centre[c]);
+    for (int q = 0; q < 3; ++q) u_[q][c] = v(q);
+  }
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double w = mesh_.weight[f];
+    flux_[f] = (w * velocity(o) + (1 - w) * velocity(n)).dot(mesh_.area[f]);
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+    bflux_[f] = velocity(static_cast<std::size_t>(mesh_.boundary_owner[f])).dot(mesh_.boundary_area[f]);
+  update_boundary_values();
+  u_old_ = u_old2_ = u_prev_ = u_;
+  flux_old_ = flux_old2_ = flux_prev_ = flux_;
+}
+
 void FlowSolver::update_boundary_values() {
   // Velocity and pressure on every boundary face from its patch kind; fluxes through
   // fixed-velocity faces. Walls move with the grid: their flux is the grid flux.

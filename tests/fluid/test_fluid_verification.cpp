@@ -125,6 +125,7 @@ TEST(Cavity, TimeStepIndependentInterpolationGivesTheSamePressureForAnyTimeStep)
     s.interpolation = interpolation;
     s.outer_iterations = 500;
     s.outer_tolerance = 1e-11;
+    s.pressure_solver.tolerance = s.momentum_solver.tolerance = 1e-14;  // below the outer tolerance
     FlowSolver f(cavity_grid(n), s);
     for (int k = 0; k < 200; ++k) f.step(1.0);
     const std::vector<double> p1 = f.pressure();
@@ -153,5 +154,46 @@ TEST(Cavity, TimeStepIndependentInterpolationGivesTheSamePressureForAnyTimeStep)
   }
 }
 
+
+// The same unsteady problem (cavity from rest to t = 2, Re = 100, backward Euler) by
+// PISO with 4 correctors and by SIMPLE iterated to convergence in every step. PISO
+// linearizes the convecting flux and splits pressure from velocity, so the two differ by
+// O(dt): the difference must shrink with dt like that, at a fraction of SIMPLE's cost.
+TEST(Cavity, PisoAgreesWithIteratedSimpleAsTheTimeStepShrinks) {
+  const int n = 16;
+  double previous = 0;
+  for (double dt : {0.05, 0.025, 0.0125}) {
+    const int steps = static_cast<int>(std::lround(2.0 / dt));
+    FlowSettings piso = cavity_settings();
+    piso.algorithm = Algorithm::Piso;
+    FlowSettings simple = cavity_settings();
+    simple.algorithm = Algorithm::Simple;
+    simple.outer_iterations = 400;
+    simple.outer_tolerance = 1e-9;
+    FlowSolver a(cavity_grid(n), piso), b(cavity_grid(n), simple);
+    double ta = 0, tb = 0, diff = 0;
+    int outer = 0;
+    for (int k = 0; k < steps; ++k) {
+      auto t0 = std::chrono::steady_clock::now();
+      a.step(dt);
+      auto t1 = std::chrono::steady_clock::now();
+      const auto st = b.step(dt);
+      auto t2 = std::chrono::steady_clock::now();
+      ASSERT_TRUE(st.converged) << "SIMPLE step " << k;
+      outer += st.iterations;
+      ta += std::chrono::duration<double>(t1 - t0).count();
+      tb += std::chrono::duration<double>(t2 - t1).count();
+    }
+    for (std::size_t c = 0; c < a.mesh().cells(); ++c) diff = std::max(diff, (a.velocity(c) - b.velocity(c)).norm());
+    std::printf("cavity %dx%d to t = 2 with dt %.4f: max |u_PISO - u_SIMPLE| = %.2e; per step PISO %.2f ms, "
+                "SIMPLE %.2f ms (%.1f outer iterations): SIMPLE / PISO = %.1f\n",
+                n, n, dt, diff, 1e3 * ta / steps, 1e3 * tb / steps, static_cast<double>(outer) / steps, tb / ta);
+    if (previous > 0) {
+      EXPECT_GT(previous / diff, 1.6) << "dt " << dt;
+    }
+    previous = diff;
+  }
+  EXPECT_LT(previous, 0.02);
+}
 }  // namespace
 }  // namespace partita::fluid

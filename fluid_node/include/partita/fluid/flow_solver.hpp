@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -70,6 +71,8 @@ class FlowSolver {
   FlowSolver(const mesh::Grid& grid, FlowSettings settings);
 
   void set_uniform(const Eigen::Vector3d& velocity, double pressure);
+  // Initial velocity from a function of the cell centre (fluxes interpolated from it).
+  void set_velocity(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& field);
   // One time step of size dt. With new_grid the grid moves to it during the step.
   StepStats step(double dt, const mesh::Grid* new_grid = nullptr);
   // Steady SIMPLE (no time derivative) until the residuals fall below tolerance.
