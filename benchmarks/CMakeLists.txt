@@ -13,3 +13,7 @@ target_compile_options(bench_interface PRIVATE ${PARTITA_WARNINGS})
 add_executable(bench_mesh bench_mesh.cpp)
 target_link_libraries(bench_mesh PRIVATE partita_mesh benchmark::benchmark)
 target_compile_options(bench_mesh PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(bench_cavity3d bench_cavity3d.cpp)
+target_link_libraries(bench_cavity3d PRIVATE partita_fluid)
+target_compile_options(bench_cavity3d PRIVATE ${PARTITA_WARNINGS})

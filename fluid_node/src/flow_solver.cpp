@@ -251,7 +251,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     double D = mu * k;
     const double m = rho * (flux_[f] - gflux_[f]);
     const double w = mesh_.weight[f];
-    if (settings_.convection == Convection::Hybrid && std::abs(m) < 2.0 * D) {
+    if (settings_.convection == Convection::Central || (settings_.convection == Convection::Hybrid && std::abs(m) < 2.0 * D)) {
       A_.diag[o] += m * w;
       A_.upper[f] += m * (1 - w);
       A_.diag[n] -= m * (1 - w);

@@ -52,8 +52,11 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   if (!(s.relax_velocity > 0 && s.relax_velocity <= 1)) f.fail("relax_velocity", "must be in (0, 1]");
   if (!(s.relax_pressure > 0 && s.relax_pressure <= 1)) f.fail("relax_pressure", "must be in (0, 1]");
   s.consistent = f.get_bool("consistent", false);
-  const auto conv = f.get_choice("convection", {"upwind", "hybrid", "van-leer"}, "van-leer");
-  s.convection = conv == "upwind" ? Convection::Upwind : conv == "hybrid" ? Convection::Hybrid : Convection::VanLeer;
+  const auto conv = f.get_choice("convection", {"upwind", "hybrid", "van-leer", "central"}, "van-leer");
+  s.convection = conv == "upwind"   ? Convection::Upwind
+                 : conv == "hybrid" ? Convection::Hybrid
+                 : conv == "central" ? Convection::Central
+                                     : Convection::VanLeer;
   s.interpolation = f.get_choice("interpolation", {"time-step-independent", "rhie-chow"}, "time-step-independent") ==
                             "rhie-chow"
                         ? Interpolation::RhieChow

@@ -27,7 +27,7 @@
 namespace partita::fluid {
 
 enum class Algorithm { Simple, Piso };
-enum class Convection { Upwind, Hybrid, VanLeer };
+enum class Convection { Upwind, Hybrid, VanLeer, Central };  // Central: linear interpolation (unbounded)
 enum class Interpolation { RhieChow, TimeStepIndependent };
 enum class Gcl { FirstOrderImplicit, FirstOrderAveraged, SecondOrderImplicit, SecondOrderAveraged, NewGridVolume };
 
