@@ -239,6 +239,8 @@ void FlowSolver::move_grid(double dt, const mesh::Grid& grid) {
 void FlowSolver::assemble_momentum(double dt, bool relax) {
   const double rho = settings_.density, mu = settings_.viscosity;
   const std::size_t N = mesh_.cells();
+  A_.owner = &mesh_.owner;  // (again: a copied solver addresses its own mesh)
+  A_.neighbour = &mesh_.neighbour;
   A_.zero();
   for (int c = 0; c < 3; ++c) std::fill(source_[c].begin(), source_[c].end(), 0.0);
   std::array<std::vector<Eigen::Vector3d>, 3> grad;
@@ -329,11 +331,12 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
 
 double FlowSolver::solve_momentum() {
   // Momentum predictor with the current pressure gradient.
-  std::vector<Eigen::Vector3d> gp;
+  auto& gp = work_.gradient;
   gradient(p_, pb_, gp);
   double residual = 0;
   for (int c = 0; c < 3; ++c) {
-    std::vector<double> b = source_[c];
+    auto& b = work_.b;
+    b = source_[c];
     for (std::size_t i = 0; i < b.size(); ++i) b[i] -= mesh_.volume[i] * gp[i](c);
     const auto r = solve_bicgstab_dilu(A_, u_[c], b, settings_.momentum_solver);
     check_finite(r.final_residual, "momentum");
@@ -369,8 +372,16 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   //    converged state the time and relaxation terms then cancel exactly, so the fixed
   //    point depends on neither dt nor the relaxation factor.
   const bool tsi = settings_.interpolation == Interpolation::TimeStepIndependent;
-  std::vector<double> phi(F), rAUf(F);
-  std::vector<double> c1(N, 0.0), c2(N, 0.0), cr(N, 0.0);
+  auto& phi = work_.phi;
+  auto& rAUf = work_.rAUf;
+  auto& c1 = work_.c1;
+  auto& c2 = work_.c2;
+  auto& cr = work_.cr;
+  phi.assign(F, 0.0);
+  rAUf.assign(F, 0.0);
+  c1.assign(N, 0.0);
+  c2.assign(N, 0.0);
+  cr.assign(N, 0.0);
   if (tsi) {
     for (std::size_t c = 0; c < N; ++c) {
       if (transient()) {
@@ -419,9 +430,13 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   }
   // SIMPLEC: the pressure equation with V / (a_P - sum a_nb) instead of V / a_P; the
   // difference of the two times the current pressure gradient moves into HbyA.
-  std::vector<double> rA = rAU_, rAf = rAUf;
+  auto& rA = work_.rA;
+  auto& rAf = work_.rAf;
+  rA = rAU_;
+  rAf = rAUf;
   if (relax && settings_.consistent) {
-    std::vector<double> rowsum(N, 0.0);
+    auto& rowsum = work_.rowsum;
+    rowsum.assign(N, 0.0);
     for (std::size_t f = 0; f < F; ++f) {
       rowsum[static_cast<std::size_t>(mesh_.owner[f])] += A_.upper[f];
       rowsum[static_cast<std::size_t>(mesh_.neighbour[f])] += A_.lower[f];
@@ -437,22 +452,28 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
       const double k = S.squaredNorm() / S.dot(mesh_.centre[n] - mesh_.centre[o]);
       phi[f] += (rAf[f] - rAUf[f]) * k * (p_[n] - p_[o]);
     }
-    std::vector<Eigen::Vector3d> gp0;
+    auto& gp0 = work_.gradient;
     gradient(p_, pb_, gp0);
     for (int c = 0; c < 3; ++c)
       for (std::size_t i = 0; i < N; ++i) hbya_[c][i] -= (rAU_[i] - rA[i]) * gp0[i](c);
   }
-  std::vector<double> bphi(mesh_.boundary_faces());
+  auto& bphi = work_.bphi;
+  bphi.assign(mesh_.boundary_faces(), 0.0);
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     bphi[f] = fixed_pressure_[f] ? Eigen::Vector3d(hbya_[0][P], hbya_[1][P], hbya_[2][P]).dot(mesh_.boundary_area[f]) : bflux_[f];
   }
   // Pressure equation: sum over faces of (phi* - (V/a_P)_f [k (p_N - p_P) + cross . grad p]) = 0.
-  LduMatrix L;
+  LduMatrix& L = work_.laplacian;
   L.owner = &mesh_.owner;
   L.neighbour = &mesh_.neighbour;
   L.resize(N, F);
-  std::vector<double> coef(F), rhs(N, 0.0), bcoef(mesh_.boundary_faces(), 0.0);
+  auto& coef = work_.coef;
+  auto& rhs = work_.rhs;
+  auto& bcoef = work_.bcoef;
+  coef.assign(F, 0.0);
+  rhs.assign(N, 0.0);
+  bcoef.assign(mesh_.boundary_faces(), 0.0);
   bool any_fixed = false;
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
@@ -471,12 +492,15 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     L.diag[P] += bcoef[f];
     any_fixed = true;
   }
+  if (!any_fixed) L.diag[0] *= 2.0;  // closed domain: the pressure level is set at cell 0 (p_0 -> 0)
   double initial = 0;
-  std::vector<double> p_new = p_;
+  auto& p_new = work_.p_new;
+  p_new = p_;
   for (int pass = 0; pass <= settings_.non_orthogonal_correctors; ++pass) {
-    std::vector<Eigen::Vector3d> gp;
+    auto& gp = work_.gradient;
     gradient(p_new, pb_, gp);
-    std::vector<double> phi_star = phi;
+    auto& phi_star = work_.phi_star;
+    phi_star = phi;
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const Eigen::Vector3d& S = mesh_.area[f];
@@ -494,14 +518,11 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
       rhs[P] -= bphi[f];
       if (fixed_pressure_[f]) rhs[P] += bcoef[f] * pb_[f];
     }
-    LduMatrix Lp = L;
-    if (!any_fixed) {  // closed domain: the pressure level is set at cell 0
-      rhs[0] += Lp.diag[0] * 0.0;
-      Lp.diag[0] *= 2.0;
-    }
+    const LduMatrix& Lp = L;
     SolverControl control = settings_.pressure_solver;
     if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
-    const auto r = solve_pcg_dic(Lp, p_new, rhs, control);
+    const auto r = settings_.pressure_method == PressureSolver::Multigrid ? multigrid_.solve(Lp, p_new, rhs, control)
+                                                                          : solve_pcg_dic(Lp, p_new, rhs, control);
     check_finite(r.final_residual, "pressure");
     linear_iterations += r.iterations;
     if (pass == 0) initial = r.initial_residual;
@@ -518,7 +539,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     p_ = p_new;
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
     if (!fixed_pressure_[f]) pb_[f] = p_[static_cast<std::size_t>(mesh_.boundary_owner[f])];
-  std::vector<Eigen::Vector3d> gp;
+  auto& gp = work_.gradient;
   gradient(p_, pb_, gp);
   for (int c = 0; c < 3; ++c)
     for (std::size_t i = 0; i < N; ++i) u_[c][i] = hbya_[c][i] - rA[i] * gp[i](c);

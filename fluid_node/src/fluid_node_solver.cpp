@@ -36,7 +36,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
                          "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "gcl",
-                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver"});
+                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method"});
   s.density = f.get_double("density", s.density);
   s.viscosity = f.get_double("viscosity", s.viscosity);
   if (!(s.density > 0)) f.fail("density", "must be positive");
@@ -72,6 +72,8 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", 0));
   s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
   s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
+  s.pressure_method = f.get_choice("pressure_method", {"multigrid", "pcg"}, "multigrid") == "pcg" ? PressureSolver::Pcg
+                                                                                             : PressureSolver::Multigrid;
   const CaseNode p = section.optional_child("patches");
   for (const auto& name : p.keys()) {
     const CaseNode one = p.child(name);

@@ -49,7 +49,8 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 double normalization(const LduMatrix& A, const std::vector<double>& x, const std::vector<double>& b,
                      const std::vector<double>& Ax) {
   const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-  std::vector<double> ones(x.size(), mean), Am;
+  thread_local std::vector<double> ones, Am;  // kept between calls: no allocation per solve
+  ones.assign(x.size(), mean);
   A.multiply(ones, Am);
   double s = 0;
   for (std::size_t c = 0; c < x.size(); ++c) s += std::abs(Ax[c] - Am[c]) + std::abs(b[c] - Am[c]);
@@ -58,8 +59,9 @@ double normalization(const LduMatrix& A, const std::vector<double>& x, const std
 
 // Reciprocal diagonal of the incomplete factorization that keeps the diagonal only:
 // rD_n -= lower_f upper_f / rD_o in face order (owner < neighbour, sorted by owner).
-std::vector<double> incomplete_diagonal(const LduMatrix& A) {
-  std::vector<double> rD = A.diag;
+const std::vector<double>& incomplete_diagonal(const LduMatrix& A) {
+  thread_local std::vector<double> rD;
+  rD = A.diag;
   const auto& o = *A.owner;
   const auto& n = *A.neighbour;
   for (std::size_t f = 0; f < A.upper.size(); ++f)
@@ -86,7 +88,7 @@ void precondition(const LduMatrix& A, const std::vector<double>& rD, const std::
 // Residual r = b - A x, its normalization and the initial SolveResult.
 SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r,
                   double& scale) {
-  std::vector<double> Ax;
+  thread_local std::vector<double> Ax;
   A.multiply(x, Ax);
   r.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) r[i] = b[i] - Ax[i];
@@ -99,11 +101,14 @@ SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::v
 
 SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
   const std::size_t N = x.size();
-  std::vector<double> r, w(N), p(N, 0.0), q(N);
+  thread_local std::vector<double> r, w, p, q;
+  w.resize(N);
+  p.assign(N, 0.0);
+  q.resize(N);
   double scale = 1;
   SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
-  const auto rD = incomplete_diagonal(A);
+  const auto& rD = incomplete_diagonal(A);
   double rho_old = 1.0;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
     precondition(A, rD, r, w);
@@ -130,11 +135,17 @@ SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std:
 SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b,
                                 const SolverControl& c) {
   const std::size_t N = x.size();
-  std::vector<double> r, r0, p(N, 0.0), v(N, 0.0), y(N), s(N), z(N), t(N);
+  thread_local std::vector<double> r, r0, p, v, y, s, z, t;
+  p.assign(N, 0.0);
+  v.assign(N, 0.0);
+  y.resize(N);
+  s.resize(N);
+  z.resize(N);
+  t.resize(N);
   double scale = 1;
   SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
-  const auto rD = incomplete_diagonal(A);
+  const auto& rD = incomplete_diagonal(A);
   r0 = r;
   double rho = 1, alpha = 1, omega = 1;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {

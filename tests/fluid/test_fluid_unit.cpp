@@ -68,6 +68,13 @@ TEST(LinearSolvers, ConjugateGradientsAndBiCgStabSolveAPoissonProblem) {
   const auto r = solve_pcg_dic(A, x, b, {1e-14, 0.0, 500});
   EXPECT_TRUE(r.converged);
   for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
+  std::fill(x.begin(), x.end(), 0.0);
+  Multigrid mg;
+  const auto rm = mg.solve(A, x, b, {1e-14, 0.0, 500});
+  EXPECT_TRUE(rm.converged);
+  EXPECT_GT(mg.levels(), 3);
+  EXPECT_LT(rm.iterations, r.iterations);
+  for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
   // A non-symmetric perturbation for BiCGStab.
   for (std::size_t f = 0; f < m.faces(); ++f) A.upper[f] -= 0.3;
   for (std::size_t f = 0; f < m.faces(); ++f) A.diag[static_cast<std::size_t>(m.owner[f])] += 0.3;

@@ -22,6 +22,7 @@
 
 #include "partita/fluid/fv_mesh.hpp"
 #include "partita/fluid/ldu.hpp"
+#include "partita/fluid/multigrid.hpp"
 #include "partita/mesh/grid.hpp"
 
 namespace partita::fluid {
@@ -29,6 +30,7 @@ namespace partita::fluid {
 enum class Algorithm { Simple, Piso };
 enum class Convection { Upwind, Hybrid, VanLeer, Central };  // Central: linear interpolation (unbounded)
 enum class Interpolation { RhieChow, TimeStepIndependent };
+enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle
 enum class Gcl { FirstOrderImplicit, FirstOrderAveraged, SecondOrderImplicit, SecondOrderAveraged, NewGridVolume };
 
 // Boundary data of one patch: the velocity of a lid, inlet or far field, the pressure of
@@ -51,6 +53,7 @@ struct FlowSettings {
   Gcl gcl = Gcl::FirstOrderImplicit;
   int non_orthogonal_correctors = 0;   // extra pressure solves per corrector
   SolverControl momentum_solver{1e-12, 0.01, 200};
+  PressureSolver pressure_method = PressureSolver::Multigrid;
   SolverControl pressure_solver{1e-10, 0.01, 2000};  // the last PISO corrector ignores `relative`
   // By patch name, or by kind ("far-field", "inlet", ...) for every patch of that kind
   // without an entry of its own.
@@ -136,6 +139,13 @@ class FlowSolver {
   std::vector<char> fixed_pressure_;    // boundary face has a prescribed pressure (outlet)
   // Momentum system: shared matrix, sources without / with the pressure gradient.
   LduMatrix A_;
+  Multigrid multigrid_;  // the pressure hierarchy, built at the first solve
+  // Work arrays of the pressure correction and momentum solve, kept between calls.
+  struct Work {
+    std::vector<double> phi, rAUf, c1, c2, cr, rA, rAf, rowsum, bphi, coef, rhs, bcoef, p_new, phi_star, b;
+    std::vector<Eigen::Vector3d> gradient;
+    LduMatrix laplacian;
+  } work_;
   std::array<std::vector<double>, 3> source_;
   std::vector<double> rAU_;  // V / a_P
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1

@@ -1,0 +1,41 @@
+#pragma once
+// Algebraic multigrid for the pressure equation: cells agglomerated in pairs along their
+// strongest connection, twice per level (about 4:1), down to a few dozen cells;
+// coarse matrices by summing the fine coefficients (the Galerkin product of piecewise-
+// constant prolongation); a symmetric V-cycle (forward Gauss-Seidel before, backward
+// after) preconditions conjugate gradients. The agglomeration is fixed at the first
+// matrix (the pattern never changes); every solve only re-sums the coefficients.
+#include <vector>
+
+#include "partita/fluid/ldu.hpp"
+
+namespace partita::fluid {
+
+class Multigrid {
+ public:
+  SolveResult solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c);
+  int levels() const { return static_cast<int>(levels_.size()); }
+
+ private:
+  struct Level {
+    int n = 0;
+    std::vector<int> row, col;        // CSR without the diagonal
+    std::vector<double> val, diag;
+    std::vector<int> group;           // cell -> coarse cell (empty on the coarsest level)
+    std::vector<int> to_coarse;       // CSR entry -> coarse entry, or -1 - coarse row (into the diagonal)
+    std::vector<double> r, x, b;      // work vectors
+  };
+  void build(const LduMatrix& A);
+  static Level coarse_pattern(Level& fine, const std::vector<int>& group, int coarse_cells);
+  static void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
+  void update_values(const LduMatrix& A);
+  void vcycle(std::size_t level);
+  void gauss_seidel(Level& L, bool forward) const;
+
+  std::vector<Level> levels_;
+  std::vector<int> face_upper_, face_lower_;  // LDU face -> CSR entry of level 0
+  std::size_t cells_ = 0, faces_ = 0;
+  std::vector<double> r_, p_, q_, Ax_, ones_, Am_;  // Krylov work vectors, kept between solves
+};
+
+}  // namespace partita::fluid
