@@ -55,6 +55,10 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(gr
   bgrid_velocity_.assign(B, Eigen::Vector3d::Zero());
   fixed_pressure_.assign(B, 0);
   rAU_.assign(N, 0.0);
+  for (std::size_t f = 0; f < F; ++f)  // the reference grid's orthogonal face coefficients
+    agglomeration_weights_.push_back(mesh_.area[f].squaredNorm() /
+                                     mesh_.area[f].dot(mesh_.centre[static_cast<std::size_t>(mesh_.neighbour[f])] -
+                                                       mesh_.centre[static_cast<std::size_t>(mesh_.owner[f])]));
   A_.owner = &mesh_.owner;
   A_.neighbour = &mesh_.neighbour;
   A_.resize(N, F);
@@ -521,7 +525,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     const LduMatrix& Lp = L;
     SolverControl control = settings_.pressure_solver;
     if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
-    const auto r = settings_.pressure_method == PressureSolver::Multigrid ? multigrid_.solve(Lp, p_new, rhs, control)
+    const auto r = settings_.pressure_method == PressureSolver::Multigrid ? multigrid_.solve(Lp, p_new, rhs, control, &agglomeration_weights_)
                                                                           : solve_pcg_dic(Lp, p_new, rhs, control);
     check_finite(r.final_residual, "pressure");
     linear_iterations += r.iterations;

@@ -106,7 +106,7 @@ void Multigrid::scatter_values(const Level& F, const std::vector<int>& group, Le
   }
 }
 
-void Multigrid::build(const LduMatrix& A) {
+void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
   levels_.clear();
   cells_ = A.diag.size();
   faces_ = A.upper.size();
@@ -135,7 +135,13 @@ void Multigrid::build(const LduMatrix& A) {
     L0.col[static_cast<std::size_t>(fill[b]++)] = static_cast<int>(a);
   }
   levels_.push_back(std::move(L0));
-  update_values(A);  // level-0 values, needed for the agglomeration weights
+  // Agglomerate on a hierarchy of weights (the given ones, or the coefficients), summed
+  // level to level as the coefficients will be; the coefficients come in at the end.
+  update_values(A);
+  if (weights)
+    for (std::size_t f = 0; f < faces_; ++f)
+      levels_[0].val[static_cast<std::size_t>(face_upper_[f])] = levels_[0].val[static_cast<std::size_t>(face_lower_[f])] =
+          (*weights)[f];
   // Coarsen until small: each level pairs cells along their strongest connection twice
   // (about 4 fine cells per coarse cell).
   while (levels_.back().n > kCoarsest) {
@@ -150,9 +156,10 @@ void Multigrid::build(const LduMatrix& A) {
     for (std::size_t i = 0; i < first.size(); ++i) F.group[i] = second[static_cast<std::size_t>(first[i])];
     const int ng = 1 + *std::max_element(F.group.begin(), F.group.end());
     Level C = coarse_pattern(F, F.group, ng);
+    scatter_values(F, F.group, C);
     levels_.push_back(std::move(C));
-    update_values(A);
   }
+  update_values(A);
   for (auto& L : levels_) {
     L.r.assign(static_cast<std::size_t>(L.n), 0.0);
     L.x.assign(static_cast<std::size_t>(L.n), 0.0);
@@ -210,9 +217,10 @@ void Multigrid::vcycle(std::size_t l) {
   gauss_seidel(L, false);
 }
 
-SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
+SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
+                             const std::vector<double>* weights) {
   if (levels_.empty() || A.diag.size() != cells_ || A.upper.size() != faces_)
-    build(A);
+    build(A, weights);
   else
     update_values(A);
   const std::size_t N = x.size();

@@ -140,6 +140,7 @@ class FlowSolver {
   // Momentum system: shared matrix, sources without / with the pressure gradient.
   LduMatrix A_;
   Multigrid multigrid_;  // the pressure hierarchy, built at the first solve
+  std::vector<double> agglomeration_weights_;  // what it pairs cells by: fixed at construction
   // Work arrays of the pressure correction and momentum solve, kept between calls.
   struct Work {
     std::vector<double> phi, rAUf, c1, c2, cr, rA, rAf, rowsum, bphi, coef, rhs, bcoef, p_new, phi_star, b;

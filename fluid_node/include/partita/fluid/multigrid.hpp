@@ -3,8 +3,8 @@
 // strongest connection, twice per level (about 4:1), down to a few dozen cells;
 // coarse matrices by summing the fine coefficients (the Galerkin product of piecewise-
 // constant prolongation); a symmetric V-cycle (forward Gauss-Seidel before, backward
-// after) preconditions conjugate gradients. The agglomeration is fixed at the first
-// matrix (the pattern never changes); every solve only re-sums the coefficients.
+// after) preconditions conjugate gradients. The agglomeration is built once (the pattern
+// never changes); every solve only re-sums the coefficients.
 #include <vector>
 
 #include "partita/fluid/ldu.hpp"
@@ -13,7 +13,12 @@ namespace partita::fluid {
 
 class Multigrid {
  public:
-  SolveResult solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c);
+  // weights: per LDU face, what the first agglomeration pairs by (default |coefficient|).
+  // Give fixed ones (the solver passes the reference grid's |S|^2/(S.d)) so that the
+  // hierarchy does not depend on which matrix came first: a restarted run then repeats
+  // the original bit for bit.
+  SolveResult solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
+                    const std::vector<double>* weights = nullptr);
   int levels() const { return static_cast<int>(levels_.size()); }
 
  private:
@@ -25,7 +30,7 @@ class Multigrid {
     std::vector<int> to_coarse;       // CSR entry -> coarse entry, or -1 - coarse row (into the diagonal)
     std::vector<double> r, x, b;      // work vectors
   };
-  void build(const LduMatrix& A);
+  void build(const LduMatrix& A, const std::vector<double>* weights);
   static Level coarse_pattern(Level& fine, const std::vector<int>& group, int coarse_cells);
   static void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
   void update_values(const LduMatrix& A);
