@@ -6,3 +6,7 @@ target_compile_options(partita_fluid PRIVATE ${PARTITA_WARNINGS})
 add_executable(fluid_node fluid_node.cpp)
 target_link_libraries(fluid_node PRIVATE partita_fluid)
 target_compile_options(fluid_node PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(partita_cylinder tools/cylinder.cpp)
+target_link_libraries(partita_cylinder PRIVATE partita_fluid CLI11::CLI11)
+target_compile_options(partita_cylinder PRIVATE ${PARTITA_WARNINGS})

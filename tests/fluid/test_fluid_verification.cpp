@@ -195,5 +195,61 @@ TEST(Cavity, PisoAgreesWithIteratedSimpleAsTheTimeStepShrinks) {
   }
   EXPECT_LT(previous, 0.02);
 }
+
+// The seed's 2-D channel test of the GCL schemes (its Figures 4-25 to 4-27, Table 4-1):
+// a 15 x 1 channel at Re = 100 (151 x 11 points), the steady developing flow, then the
+// grid's x-lines pulled towards the centre by a different amount every step while SIMPLE
+// converges each step. The "exact" solution is the steady flow on the same grid at rest;
+// the error norm is the RMS of u - u_steady over the cells, per step and scheme.
+TEST(Channel, SeedGclTestErrorNormsPerScheme) {
+  auto grid_at = [](double c) {
+    mesh::BoxSpec box;
+    box.points = {151, 11, 2};
+    box.lengths = {15.0, 1.0, 0.1};
+    box.faces = {{{Boundary::Inlet, "in"}, {Boundary::Outlet, "out"}, {Boundary::Wall, "bottom"}, {Boundary::Wall, "top"},
+                  {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+    mesh::Grid g = mesh::box_grid(box);
+    for (auto& p : g.blocks[0].points) {
+      const double xi = p.x() / 15.0;
+      p.x() = 15.0 * (xi - c * std::sin(2 * M_PI * xi) / (2 * M_PI));  // clustered towards the centre
+    }
+    return g;
+  };
+  FlowSettings base;
+  base.viscosity = 0.01;
+  base.patches["in"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+  base.relax_velocity = 0.7;
+  base.relax_pressure = 0.3;
+  base.outer_iterations = 2000;
+  base.outer_tolerance = 1e-8;
+  const double clustering[3] = {0.05, 0.1, 0.075};  // the grid at steps 1, 2, 3 (grid speeds up to 0.24 U)
+  std::printf("step  1st-order implicit  1st-order averaged  2nd-order implicit  2nd-order averaged  no GCL\n");
+  double norms[3][5];
+  int col = 0;
+  for (auto scheme : {Gcl::FirstOrderImplicit, Gcl::FirstOrderAveraged, Gcl::SecondOrderImplicit, Gcl::SecondOrderAveraged,
+                      Gcl::NewGridVolume}) {
+    FlowSettings s = base;
+    s.gcl = scheme;
+    FlowSolver f(grid_at(0.0), s);
+    ASSERT_TRUE(f.solve_steady(20000, 1e-8).converged);
+    for (int k = 0; k < 3; ++k) {
+      const mesh::Grid g = grid_at(clustering[k]);
+      const auto st = f.step(1.0, &g);
+      ASSERT_TRUE(st.converged) << "step " << k + 1;
+      FlowSolver steady(g, base);
+      ASSERT_TRUE(steady.solve_steady(20000, 1e-8).converged);
+      double sum = 0;
+      for (std::size_t c = 0; c < f.mesh().cells(); ++c) sum += (f.velocity(c) - steady.velocity(c)).squaredNorm();
+      norms[k][col] = std::sqrt(sum / static_cast<double>(f.mesh().cells()));
+    }
+    ++col;
+  }
+  for (int k = 0; k < 3; ++k) {
+    std::printf("%d     %.4f              %.4f              %.4f              %.4f              %.4f\n", k + 1, norms[k][0],
+                norms[k][1], norms[k][2], norms[k][3], norms[k][4]);
+    for (int c = 0; c < 4; ++c) EXPECT_LT(norms[k][c], 0.1);
+  }
+}
+
 }  // namespace
 }  // namespace partita::fluid
