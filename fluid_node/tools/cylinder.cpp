@@ -28,7 +28,13 @@ int main(int argc, char** argv) {
   app.add_option("--t-end", t_end, "end time (D/U)")->capture_default_str();
   app.add_option("--correctors", correctors, "PISO correctors")->capture_default_str();
   app.add_option("--reynolds", reynolds, "Reynolds number")->capture_default_str();
-  std::string convection = "van-leer";
+  std::string convection = "van-leer", time_scheme = "euler", interpolation = "time-step-independent";
+  app.add_option("--interpolation", interpolation, "time-step-independent or rhie-chow")
+      ->check(CLI::IsMember({"time-step-independent", "rhie-chow"}))
+      ->capture_default_str();
+  app.add_option("--time", time_scheme, "euler (backward Euler) or bdf2")
+      ->check(CLI::IsMember({"euler", "bdf2"}))
+      ->capture_default_str();
   app.add_option("--convection", convection, "van-leer, central, hybrid or upwind")
       ->check(CLI::IsMember({"van-leer", "central", "hybrid", "upwind"}))
       ->capture_default_str();
@@ -38,6 +44,9 @@ int main(int argc, char** argv) {
   s.algorithm = fluid::Algorithm::Piso;
   s.piso_correctors = correctors;
   s.viscosity = 1.0 / reynolds;
+  // The flow's time scheme follows the GCL scheme (docs/fluid.md): BDF2 with the second-order one.
+  if (time_scheme == "bdf2") s.gcl = fluid::Gcl::SecondOrderImplicit;
+  if (interpolation == "rhie-chow") s.interpolation = fluid::Interpolation::RhieChow;
   s.convection = convection == "central"  ? fluid::Convection::Central
                  : convection == "hybrid" ? fluid::Convection::Hybrid
                  : convection == "upwind" ? fluid::Convection::Upwind
