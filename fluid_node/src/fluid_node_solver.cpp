@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "partita/coupling/dds_session.hpp"
@@ -180,6 +181,15 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
                               Monitors& monitors) {
   const auto start = std::chrono::steady_clock::now();
   StepStats st;
+  if (step.step == 0 && step.dt > 0) {
+    // Time-step advice (METHOD.md §9): the case's dt against the Courant and diffusion limits.
+    const double c = flow_->courant_number(step.dt), d = flow_->diffusion_number(step.dt);
+    spdlog::info("fluid: dt {:.4g} gives Courant number {:.3g} at the initial flow and diffusion number {:.3g}; Courant 1 "
+                 "needs dt {:.4g}, diffusion number 1 needs dt {:.4g}",
+                 step.dt, c, d, c > 0 ? step.dt / c : INFINITY, d > 0 ? step.dt / d : INFINITY);
+    if (courant_limit_ > 0 && c > courant_limit_)
+      spdlog::warn("fluid: the initial Courant number {:.3g} already exceeds {}: PISO needs CFL = O(1)", c, courant_limit_);
+  }
   if (step.step > 0) {
     if (!volume_mesh_.empty()) {
       mesh::Grid moved = grid_;

@@ -93,6 +93,8 @@ class FlowSolver {
   std::vector<Eigen::Vector3d> face_forces(const std::string& patch) const;  // per face, face order
   // Largest cell diffusion number nu dt sum_f |S|^2/(S.d) / V (METHOD.md §9).
   double diffusion_number(double dt) const;
+  // Largest cell Courant number 0.5 dt sum_f |F_f| / J of the current fluxes.
+  double courant_number(double dt) const { return courant(dt); }
   // Pressure at the faces of a patch, in face order.
   std::vector<double> patch_pressure(const std::string& patch) const;
 
