@@ -43,3 +43,5 @@ target_link_libraries(partita_fluid_unit PRIVATE partita_fluid GTest::gtest_main
 target_compile_options(partita_fluid_unit PRIVATE ${PARTITA_WARNINGS})
 gtest_discover_tests(partita_fluid_unit PROPERTIES LABELS unit)
 partita_python_test(test_fluid_node integration)
+partita_python_test(test_cylinder verification)
+set_tests_properties(test_cylinder PROPERTIES TIMEOUT 1500)
