@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   s.momentum_solver = {1e-5, 0.0, 1000};
   s.pressure_solver = {1e-6, 0.05, 5000};
   s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+  if (const char* t = std::getenv("PARTITA_THREADS")) s.threads = std::atoi(t);  // default 1
   const auto t_setup = std::chrono::steady_clock::now();
   fluid::FlowSolver f(mesh::box_grid(box), s);
   const double dt = 1.0 / n;

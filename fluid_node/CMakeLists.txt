@@ -1,6 +1,7 @@
 add_library(partita_fluid STATIC src/fv_mesh.cpp src/ldu.cpp src/multigrid.cpp src/flow_solver.cpp src/fluid_node_solver.cpp)
 target_include_directories(partita_fluid PUBLIC include)
-target_link_libraries(partita_fluid PUBLIC partita_mesh)
+find_package(OpenMP REQUIRED)
+target_link_libraries(partita_fluid PUBLIC partita_mesh OpenMP::OpenMP_CXX)
 target_compile_options(partita_fluid PRIVATE ${PARTITA_WARNINGS})
 
 add_executable(fluid_node fluid_node.cpp)

@@ -1,6 +1,7 @@
 #include "partita/fluid/flow_solver.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,7 @@ Eigen::Vector3d face_velocity(const std::array<Eigen::Vector3d, 4>& before, cons
 
 FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(grid), settings_(std::move(settings)) {
   if (!(settings_.density > 0 && settings_.viscosity > 0)) throw std::runtime_error("flow solver: density and viscosity must be positive");
+  if (settings_.threads < 1) throw std::runtime_error("flow solver: threads must be at least 1");
   const std::size_t N = mesh_.cells(), F = mesh_.faces(), B = mesh_.boundary_faces();
   for (int c = 0; c < 3; ++c) {
     u_[c].assign(N, 0.0);
@@ -525,6 +527,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     const LduMatrix& Lp = L;
     SolverControl control = settings_.pressure_solver;
     if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
+    omp_set_num_threads(settings_.threads);
     const auto r = settings_.pressure_method == PressureSolver::Multigrid ? multigrid_.solve(Lp, p_new, rhs, control, &agglomeration_weights_)
                                                                           : solve_pcg_dic(Lp, p_new, rhs, control);
     check_finite(r.final_residual, "pressure");

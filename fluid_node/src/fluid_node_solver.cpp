@@ -37,7 +37,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
                          "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "gcl",
-                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method"});
+                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method", "threads"});
   s.density = f.get_double("density", s.density);
   s.viscosity = f.get_double("viscosity", s.viscosity);
   if (!(s.density > 0)) f.fail("density", "must be positive");
@@ -73,6 +73,8 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", 0));
   s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
   s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
+  s.threads = static_cast<int>(f.get_int("threads", 1));
+  if (s.threads < 1) f.fail("threads", "at least 1");
   s.pressure_method = f.get_choice("pressure_method", {"multigrid", "pcg"}, "multigrid") == "pcg" ? PressureSolver::Pcg
                                                                                              : PressureSolver::Multigrid;
   const CaseNode p = section.optional_child("patches");

@@ -8,16 +8,29 @@
 
 namespace partita::fluid {
 namespace {
+// Reductions over fixed chunks, summed in chunk order: the same for any number of threads.
+constexpr std::size_t kChunk = 4096;
+template <typename F>
+double chunked_sum(std::size_t n, F term) {
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> part(chunks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    double s = 0;
+    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) s += term(i);
+    part[c] = s;
+  }
+  double total = 0;
+  for (const double p : part) total += p;
+  return total;
+}
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
+  return chunked_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
 }
 double sum_abs(const std::vector<double>& v) {
-  double s = 0;
-  for (const double x : v) s += std::abs(x);
-  return s;
+  return chunked_sum(v.size(), [&](std::size_t i) { return std::abs(v[i]); });
 }
+constexpr int kBlockCells = 32768;  // smaller blocks weaken the smoother (33 instead of 29 CG iterations at 2048)
 constexpr int kCoarsest = 48;
 // Piecewise-constant prolongation under-corrects smooth errors; a fixed over-correction
 // (the same every cycle, so the preconditioner stays symmetric) restores most of it.
@@ -49,6 +62,26 @@ std::vector<int> pair_cells(int n, const std::vector<int>& row, const std::vecto
   return group;
 }
 }  // namespace
+
+int Multigrid::blocks_of(int n) { return std::max(1, n / kBlockCells); }
+
+// y = A x on a level (rows in parallel).
+void Multigrid::multiply(const Level& L, const std::vector<double>& x, std::vector<double>& y) {
+  y.resize(static_cast<std::size_t>(L.n));
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < L.n; ++i) {
+    double s = L.diag[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
+    for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k)
+      s += L.val[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(L.col[static_cast<std::size_t>(k)])];
+    y[static_cast<std::size_t>(i)] = s;
+  }
+}
+
+void Multigrid::residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) {
+  multiply(L, x, r);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < L.n; ++i) r[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(i)];
+}
 
 // The coarse level's pattern for `group` (ng coarse cells), and F.to_coarse.
 Multigrid::Level Multigrid::coarse_pattern(Level& F, const std::vector<int>& group, int ng) {
@@ -177,17 +210,29 @@ void Multigrid::update_values(const LduMatrix& A) {
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) scatter_values(levels_[l], levels_[l].group, levels_[l + 1]);
 }
 
-void Multigrid::gauss_seidel(Level& L, bool forward) const {
-  auto row = [&](int i) {
-    double s = L.b[static_cast<std::size_t>(i)];
-    for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k)
-      s -= L.val[static_cast<std::size_t>(k)] * L.x[static_cast<std::size_t>(L.col[static_cast<std::size_t>(k)])];
-    L.x[static_cast<std::size_t>(i)] = s / L.diag[static_cast<std::size_t>(i)];
-  };
-  if (forward) {
-    for (int i = 0; i < L.n; ++i) row(i);
-  } else {
-    for (int i = L.n - 1; i >= 0; --i) row(i);
+void Multigrid::gauss_seidel(Level& L, bool forward) {
+  // Block Gauss-Seidel over a fixed number of contiguous blocks (by level size only): within
+  // a block the latest values, across blocks the values from before the sweep. The blocks
+  // run in parallel and the result is the same for any number of threads.
+  const int nb = blocks_of(L.n);
+  std::vector<double>& before = L.r;
+  if (nb > 1) before = L.x;
+#pragma omp parallel for schedule(static)
+  for (int blk = 0; blk < nb; ++blk) {
+    const int lo = static_cast<int>(static_cast<long>(blk) * L.n / nb), hi = static_cast<int>(static_cast<long>(blk + 1) * L.n / nb);
+    auto row = [&](int i) {
+      double s = L.b[static_cast<std::size_t>(i)];
+      for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k) {
+        const int j = L.col[static_cast<std::size_t>(k)];
+        s -= L.val[static_cast<std::size_t>(k)] * (nb == 1 || (j >= lo && j < hi) ? L.x : before)[static_cast<std::size_t>(j)];
+      }
+      L.x[static_cast<std::size_t>(i)] = s / L.diag[static_cast<std::size_t>(i)];
+    };
+    if (forward) {
+      for (int i = lo; i < hi; ++i) row(i);
+    } else {
+      for (int i = hi - 1; i >= lo; --i) row(i);
+    }
   }
 }
 
@@ -204,15 +249,12 @@ void Multigrid::vcycle(std::size_t l) {
   }
   gauss_seidel(L, true);
   Level& C = levels_[l + 1];
+  residual(L, L.x, L.b, L.r);
   std::fill(C.b.begin(), C.b.end(), 0.0);
-  for (int i = 0; i < L.n; ++i) {
-    double r = L.b[static_cast<std::size_t>(i)] - L.diag[static_cast<std::size_t>(i)] * L.x[static_cast<std::size_t>(i)];
-    for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k)
-      r -= L.val[static_cast<std::size_t>(k)] * L.x[static_cast<std::size_t>(L.col[static_cast<std::size_t>(k)])];
-    C.b[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])] += r;
-  }
+  for (int i = 0; i < L.n; ++i) C.b[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])] += L.r[static_cast<std::size_t>(i)];
   vcycle(l + 1);
   const double scale = kCorrectionScale;
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < L.n; ++i) L.x[static_cast<std::size_t>(i)] += scale * C.x[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])];
   gauss_seidel(L, false);
 }
@@ -252,9 +294,11 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
     const std::vector<double>& w = L0.x;
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < N; ++i) p[i] = w[i] + beta * p[i];
-    A.multiply(p, q);
+    multiply(L0, p, q);
     const double alpha = rho / dot(p, q);
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <omp.h>
 
 #include "partita/fluid/flow_solver.hpp"
 #include "partita/mesh/generators.hpp"
@@ -83,6 +84,38 @@ TEST(LinearSolvers, ConjugateGradientsAndBiCgStabSolveAPoissonProblem) {
   const auto r2 = solve_bicgstab_dilu(A, x, b, {1e-14, 0.0, 500});
   EXPECT_TRUE(r2.converged);
   for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
+}
+
+TEST(LinearSolvers, MultigridResultDoesNotDependOnTheThreadCount) {
+  mesh::BoxSpec box;
+  box.points = {33, 25, 17};  // 12 288 cells: several parallel blocks on the finest levels
+  box.clustering = {2.0, 0.0, 1.0};
+  for (auto& f : box.faces) f = {Boundary::Wall, ""};
+  box.faces[0] = {Boundary::Outlet, ""};
+  const FvMesh m(mesh::box_grid(box));
+  LduMatrix A;
+  A.owner = &m.owner;
+  A.neighbour = &m.neighbour;
+  A.resize(m.cells(), m.faces());
+  for (std::size_t f = 0; f < m.faces(); ++f) {
+    const double k = m.area[f].norm();
+    A.upper[f] = A.lower[f] = -k;
+    A.diag[static_cast<std::size_t>(m.owner[f])] += k;
+    A.diag[static_cast<std::size_t>(m.neighbour[f])] += k;
+  }
+  A.diag[0] *= 2.0;
+  std::vector<double> b(m.cells());
+  for (std::size_t c = 0; c < m.cells(); ++c) b[c] = std::cos(2.0 * m.centre[c].x()) * m.volume[c];
+  std::vector<std::vector<double>> results;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    std::vector<double> x(m.cells(), 0.0);
+    Multigrid mg;
+    EXPECT_TRUE(mg.solve(A, x, b, {1e-12, 0.0, 500}).converged);
+    results.push_back(x);
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(results[0], results[1]);
 }
 
 // A grid whose interior points move arbitrarily every step (boundary fixed).

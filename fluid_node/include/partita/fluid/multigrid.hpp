@@ -3,7 +3,8 @@
 // strongest connection, twice per level (about 4:1), down to a few dozen cells;
 // coarse matrices by summing the fine coefficients (the Galerkin product of piecewise-
 // constant prolongation); a symmetric V-cycle (forward Gauss-Seidel before, backward
-// after) preconditions conjugate gradients. The agglomeration is built once (the pattern
+// after; block-wise in parallel on large levels, the same for any thread count)
+// preconditions conjugate gradients. The agglomeration is built once (the pattern
 // never changes); every solve only re-sums the coefficients.
 #include <vector>
 
@@ -35,7 +36,10 @@ class Multigrid {
   static void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
   void update_values(const LduMatrix& A);
   void vcycle(std::size_t level);
-  void gauss_seidel(Level& L, bool forward) const;
+  static void gauss_seidel(Level& L, bool forward);
+  static int blocks_of(int cells);
+  static void multiply(const Level& L, const std::vector<double>& x, std::vector<double>& y);
+  static void residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r);
 
   std::vector<Level> levels_;
   std::vector<int> face_upper_, face_lower_;  // LDU face -> CSR entry of level 0
