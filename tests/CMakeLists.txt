@@ -1,10 +1,11 @@
 add_executable(partita_unit_tests unit/test_acceleration.cpp unit/test_contract_checks.cpp unit/test_newmark.cpp
   unit/test_structure.cpp unit/test_structure_case.cpp unit/test_interface.cpp unit/test_mesh.cpp
-  unit/test_mesh_deformation.cpp)
+  unit/test_mesh_deformation.cpp unit/test_agard_beam.cpp)
 target_link_libraries(partita_unit_tests PRIVATE partita_coordinator_lib partita_oscillator partita_structure
   partita_interface partita_mesh
   GTest::gtest_main)
 target_compile_options(partita_unit_tests PRIVATE ${PARTITA_WARNINGS})
+target_compile_definitions(partita_unit_tests PRIVATE PARTITA_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 include(GoogleTest)
 gtest_discover_tests(partita_unit_tests PROPERTIES LABELS unit)
 
@@ -44,4 +45,5 @@ target_compile_options(partita_fluid_unit PRIVATE ${PARTITA_WARNINGS})
 gtest_discover_tests(partita_fluid_unit PROPERTIES LABELS unit)
 partita_python_test(test_fluid_node integration)
 partita_python_test(test_cylinder verification)
+partita_python_test(test_agard integration)
 set_tests_properties(test_cylinder PROPERTIES TIMEOUT 1500)

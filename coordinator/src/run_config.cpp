@@ -10,7 +10,7 @@ namespace partita {
 
 RunConfig read_run_config(const std::string& case_file) {
   const CaseNode root = CaseNode::load(case_file);
-  root.reject_unknown_keys({"run", "time", "coupling", "nodes", "description"});
+  root.reject_unknown_keys({"run", "time", "coupling", "nodes", "description", "case_directory", "postprocess"});
   RunConfig c;
   c.case_file = case_file;
 

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 
 namespace partita {
@@ -19,7 +20,22 @@ CaseNode CaseNode::load(const std::string& file) {
                                   e.mark.column + 1, e.msg));
   }
   if (!root.IsMap()) throw ConfigError(fmt::format("{}: the case file must be a YAML mapping", file));
-  return CaseNode(file, "", root);
+  if (root["base"])
+    throw ConfigError(fmt::format("{}: key 'base': a case built on another is merged by the launcher "
+                                  "(scripts/partita run {}), which hands the processes the merged case",
+                                  file, file));
+  std::string directory = std::filesystem::path(file).parent_path().string();
+  if (root["case_directory"]) {
+    if (!root["case_directory"].IsScalar())
+      throw ConfigError(fmt::format("{}: key 'case_directory': must be a directory name", file));
+    directory = root["case_directory"].as<std::string>();
+  }
+  return CaseNode(file, "", root, directory);
+}
+
+std::string CaseNode::resolve_path(const std::string& name) const {
+  if (std::filesystem::path(name).is_absolute()) return name;
+  return (std::filesystem::path(directory_) / name).string();
 }
 
 std::string CaseNode::key_path(const std::string& key) const {
@@ -40,11 +56,11 @@ CaseNode CaseNode::child(const std::string& key) const {
   if (!has(key)) fail(key, "missing (required)");
   const YAML::Node n = node_[key];
   if (!n.IsMap()) fail(key, "must be a mapping");
-  return CaseNode(file_, key_path(key), n);
+  return CaseNode(file_, key_path(key), n, directory_);
 }
 
 CaseNode CaseNode::optional_child(const std::string& key) const {
-  if (!has(key)) return CaseNode(file_, key_path(key), YAML::Node(YAML::NodeType::Map));
+  if (!has(key)) return CaseNode(file_, key_path(key), YAML::Node(YAML::NodeType::Map), directory_);
   return child(key);
 }
 

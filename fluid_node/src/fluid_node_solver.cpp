@@ -88,13 +88,28 @@ FlowSettings read_flow_settings(const CaseNode& section) {
 
 FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "host", "grid", "surface_mesh", "volume_mesh", "flow", "patches", "initial",
-                         "free_stream_pressure", "reference", "courant_limit", "output"});
+                         "free_stream_pressure", "free_stream", "reference", "courant_limit", "output"});
   grid_ = mesh::grid_from_case(n.child("grid"));
   surface_mesh_ = n.get_string("surface_mesh", "wing");
   volume_mesh_ = n.get_string("volume_mesh", "");
   announce_surface_ = volume_mesh_.empty();  // with a mesh node, the mesh node announces the surface
   free_stream_pressure_ = n.get_double("free_stream_pressure", 0.0);
   FlowSettings settings = read_flow_settings(n);
+  // free_stream: speed and angle of attack (about +y, nose-up: V = U (cos a, 0, sin a)) set the
+  // far field, the initial flow and the coefficients' directions unless given explicitly.
+  const CaseNode fs = n.optional_child("free_stream");
+  fs.reject_unknown_keys({"speed", "angle_of_attack"});
+  Eigen::Vector3d free_stream = Eigen::Vector3d::Zero();
+  if (n.has("free_stream")) {
+    const double speed = fs.get_double("speed"), alpha = fs.get_double("angle_of_attack", 0.0) * M_PI / 180.0;
+    if (!(speed > 0)) fs.fail("speed", "must be positive");
+    if (!(std::abs(alpha) < M_PI / 2)) fs.fail("angle_of_attack", "must be between -90 and 90 degrees");
+    free_stream = speed * Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
+    if (!settings.patches.count("far-field")) settings.patches["far-field"] = {free_stream, 0.0};
+    reference_velocity_ = speed;
+    lift_direction_ = Eigen::Vector3d(-std::sin(alpha), 0.0, std::cos(alpha));
+    drag_direction_ = Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
+  }
   density_ = settings.density;
   courant_limit_ = n.get_double("courant_limit", settings.algorithm == Algorithm::Piso ? 2.0 : 0.0);
   try {
@@ -103,11 +118,15 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
     throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.path(), e.what()));
   }
   const CaseNode init = n.optional_child("initial");
-  init.reject_unknown_keys({"velocity", "pressure"});
-  flow_->set_uniform(vector3(init, "velocity", Eigen::Vector3d::Zero()), init.get_double("pressure", 0.0));
+  init.reject_unknown_keys({"velocity", "pressure", "steady_iterations", "steady_tolerance"});
+  flow_->set_uniform(vector3(init, "velocity", free_stream), init.get_double("pressure", 0.0));
+  steady_iterations_ = static_cast<int>(init.get_int("steady_iterations", 0));
+  steady_tolerance_ = init.get_double("steady_tolerance", 1e-6);
+  if (steady_iterations_ < 0) init.fail("steady_iterations", "must not be negative (0: start from the uniform flow)");
+  if (!(steady_tolerance_ > 0)) init.fail("steady_tolerance", "must be positive");
   const CaseNode ref = n.optional_child("reference");
   ref.reject_unknown_keys({"velocity", "area", "length", "lift_direction", "drag_direction", "moment_centre", "moment_axis"});
-  reference_velocity_ = ref.get_double("velocity", 1.0);
+  reference_velocity_ = ref.get_double("velocity", n.has("free_stream") ? reference_velocity_ : 1.0);
   reference_area_ = ref.get_double("area", 1.0);
   reference_length_ = ref.get_double("length", 1.0);
   if (!(reference_velocity_ > 0 && reference_area_ > 0 && reference_length_ > 0))
@@ -183,6 +202,16 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
                               Monitors& monitors) {
   const auto start = std::chrono::steady_clock::now();
   StepStats st;
+  if (step.step == 0 && steady_iterations_ > 0 && !started_steady_) {
+    // Start from the steady flow around the undeformed body (SIMPLE, no time derivative)
+    // instead of an impulsive start: only the aeroelastic transient remains to be computed.
+    const auto t0 = std::chrono::steady_clock::now();
+    const StepStats s = flow_->solve_steady(steady_iterations_, steady_tolerance_);
+    spdlog::info("fluid: initial steady flow: {} SIMPLE iterations, residuals momentum {:.3g} pressure {:.3g}{} in {:.1f} s",
+                 s.iterations, s.momentum_residual, s.pressure_residual, s.converged ? "" : " (not converged)",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    started_steady_ = true;
+  }
   if (step.step == 0 && step.dt > 0) {
     // Time-step advice (METHOD.md §9): the case's dt against the Courant and diffusion limits.
     const double c = flow_->courant_number(step.dt), d = flow_->diffusion_number(step.dt);

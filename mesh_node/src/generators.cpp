@@ -335,8 +335,7 @@ Grid grid_from_case(const CaseNode& n) {
       n.reject_unknown_keys({"plot3d", "format", "connectivity"});
       const auto format = n.get_choice("format", {"binary", "ascii"}, "binary") == "binary" ? Plot3dFormat::Binary
                                                                                            : Plot3dFormat::Ascii;
-      const auto dir = std::filesystem::path(n.file()).parent_path();
-      auto resolve = [&](const std::string& f) { return std::filesystem::path(f).is_absolute() ? f : (dir / f).string(); };
+      auto resolve = [&](const std::string& f) { return n.resolve_path(f); };
       Grid g = read_plot3d(resolve(n.get_string("plot3d")), format);
       if (!n.has("connectivity")) n.fail("connectivity", "a Plot3D grid needs its connectivity/boundary file");
       read_connectivity(g, resolve(n.get_string("connectivity")), default_tolerance(g));
@@ -373,8 +372,21 @@ Grid grid_from_case(const CaseNode& n) {
     }
     n.reject_unknown_keys({"generator", "root_chord", "tip_chord", "semispan", "quarter_chord_sweep", "section", "chord_points",
                            "near_points", "far_points", "span_points", "beyond_points", "first_spacing", "far_field",
-                           "span_extent", "span_clustering", "tip_pinch"});
+                           "span_extent", "span_clustering", "tip_pinch", "level"});
     WingSpec s;
+    // Grid levels for the AGARD 445.6 runs (docs/agard.md): coarse for CI and the README's
+    // default run, medium and fine about the seed's grids I (330 000 points, 120 x 40 on the
+    // wing) and II (800 000 points, 200 x 60). Keys given beside `level` override it.
+    const std::string level = n.get_choice("level", {"default", "coarse", "medium", "fine"}, "default");
+    if (level == "coarse") {
+      s.chord_points = 31, s.near_points = 15, s.far_points = 9, s.span_points = 21, s.beyond_points = 7;
+    } else if (level == "medium") {
+      s.chord_points = 61, s.near_points = 33, s.far_points = 17, s.span_points = 41, s.beyond_points = 13;
+      s.first_spacing = 0.001;
+    } else if (level == "fine") {
+      s.chord_points = 101, s.near_points = 39, s.far_points = 19, s.span_points = 61, s.beyond_points = 13;
+      s.first_spacing = 0.0005;
+    }
     s.root_chord = n.get_double("root_chord", s.root_chord);
     s.tip_chord = n.get_double("tip_chord", s.tip_chord);
     s.semispan = n.get_double("semispan", s.semispan);

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <spdlog/spdlog.h>
+
+#include <cmath>
 #include <cstring>
+#include <fstream>
 #include <filesystem>
 
 namespace partita::structure {
@@ -44,7 +48,7 @@ auto guarded(const CaseNode& n, const std::string& key, F&& build) {
 
 StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "model", "solver", "mesh_id", "modes", "beam", "typical_section",
-                         "modal_file", "damping", "newmark", "direct", "initial", "write_modes"});
+                         "modal_file", "damping", "newmark", "direct", "initial", "write_modes", "output"});
   const std::string model = n.get_choice("model", {"beam", "typical-section", "modal-file"}, "beam");
   solver_kind_ = n.get_choice("solver", {"modal", "direct"}, "modal");
   mesh_id_ = n.get_string("mesh_id", "structure");
@@ -111,8 +115,7 @@ StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance,
   } else {
     if (solver_kind_ == "direct") n.fail("solver", "a modal-file model can only be integrated modally");
     std::string file = n.get_string("modal_file");
-    if (!std::filesystem::path(file).is_absolute())
-      file = (std::filesystem::path(n.file()).parent_path() / file).string();
+    file = n.resolve_path(file);
     modal_ = guarded(n, "modal_file", [&] { return read_modal_file(file, damping, d.has("modal") || d.has("rayleigh_mass") || d.has("rayleigh_stiffness")); });
     if (n.has("modes")) {
       const long keep = n.get_int("modes");
@@ -159,6 +162,23 @@ StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance,
     modal_integrator_ = std::make_unique<ModalIntegrator>(modal_, newmark_);
   }
 
+  {
+    std::string hz;
+    for (Eigen::Index i = 0; i < modal_.omega.size() && i < 8; ++i)
+      hz += fmt::format("{}{:.4g}", i ? ", " : "", modal_.omega(i) / (2 * M_PI));
+    spdlog::info("{}: {} modes retained; natural frequencies [Hz]: {}{}", instance, modal_.modes(), hz,
+                 modal_.modes() > 8 ? ", ..." : "");
+  }
+  const CaseNode out = n.optional_child("output");
+  out.reject_unknown_keys({"span_every"});
+  span_every_ = static_cast<int>(out.get_int("span_every", 0));
+  if (span_every_ < 0) out.fail("span_every", "must not be negative (0: no spanwise history)");
+  if (span_every_ > 0 && !output_dir.empty()) {
+    std::filesystem::create_directories(output_dir);
+    span_path_ = output_dir + "/" + instance + "_span.csv";
+    std::ofstream(span_path_) << "step,time,point,x,y,z,deflection,twist\n";
+  }
+
   if (n.get_bool("write_modes", true) && !output_dir.empty()) {
     std::filesystem::create_directories(output_dir);
     write_modal_file(modal_, output_dir + "/" + instance + "_modes.txt");
@@ -197,7 +217,7 @@ void StructureSolver::compute(const std::string&, const StepInfo& step, const Fi
   const std::vector<double> none(static_cast<std::size_t>(6 * modal_.points.size()), 0.0);
   const auto& loads = inputs.has(topics::kStructuralLoads, mesh_id_) ? inputs.get(topics::kStructuralLoads, mesh_id_) : none;
   const Eigen::Map<const Eigen::VectorXd> F(loads.data(), static_cast<Eigen::Index>(loads.size()));
-  Eigen::VectorXd u, z;
+  Eigen::VectorXd u, z, q;
   if (modal_integrator_) {
     if (step.step == 0) {
       Eigen::VectorXd z0 = initial_.modal_displacement, zd0 = initial_.modal_velocity;
@@ -213,20 +233,52 @@ void StructureSolver::compute(const std::string&, const StepInfo& step, const Fi
     }
     u = modal_integrator_->point_displacements();
     z = modal_integrator_->z();
+    if (structure_) q = modal_.dof_shapes * z;
   } else {
     if (step.step == 0)
       direct_integrator_->initialize(dof_initial_displacement(), dof_initial_velocity(), F, step.time);
     else
       direct_integrator_->step(F, step.dt);
     u = direct_integrator_->point_displacements();
-    z = modal_.dof_shapes.transpose() * structure_->M * direct_integrator_->q();
+    q = direct_integrator_->q();
+    z = modal_.dof_shapes.transpose() * structure_->M * q;
   }
   outputs.set(topics::kStructuralDisplacement, mesh_id_, std::vector<double>(u.data(), u.data() + u.size()));
   const auto tip = static_cast<Eigen::Index>(6 * modal_.tip_point);
   monitors.add("tip_deflection", u(tip + 2));
   monitors.add("tip_twist", u.segment<3>(tip + 3).dot(modal_.twist_axis));
   for (Eigen::Index i = 0; i < z.size(); ++i) monitors.add(fmt::format("z{}", i + 1), z(i));
+  if (structure_) {
+    // Static equilibrium residual |K q - T^T F| / |T^T F|: zero when the structure is at
+    // rest under the current loads (with all modes retained; truncation leaves the part of
+    // the load outside the retained modes).
+    const Eigen::VectorXd f = structure_->T.transpose() * F;
+    const double fn = f.norm();
+    monitors.add("static_residual", fn > 0 ? (structure_->K * q - f).norm() / fn : 0.0);
+  }
+  if (!span_path_.empty()) {
+    // Implicit coupling computes a step several times: keep the step's rows until the next
+    // step (or the end) so the file holds each step once, from its last iteration.
+    if (step.step != span_step_) flush_span();
+    span_step_ = step.step;
+    span_rows_.clear();
+    if (step.step % static_cast<std::uint32_t>(span_every_) == 0)
+      for (std::size_t p = 0; p < modal_.points.size(); ++p) {
+        const auto at = static_cast<Eigen::Index>(6 * p);
+        span_rows_ += fmt::format("{},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", step.step, step.time,
+                                  modal_.point_ids[p], modal_.points[p].x(), modal_.points[p].y(), modal_.points[p].z(),
+                                  u(at + 2), u.segment<3>(at + 3).dot(modal_.twist_axis));
+      }
+  }
 }
+
+void StructureSolver::flush_span() {
+  if (span_rows_.empty()) return;
+  std::ofstream(span_path_, std::ios::app) << span_rows_;
+  span_rows_.clear();
+}
+
+void StructureSolver::finish() { flush_span(); }
 
 std::vector<std::uint8_t> StructureSolver::save_state() const {
   const std::vector<double> s = modal_integrator_ ? modal_integrator_->state() : direct_integrator_->state();

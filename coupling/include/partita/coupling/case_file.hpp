@@ -16,8 +16,8 @@ class ConfigError : public std::runtime_error {
 // A view of one mapping in a case file; `path` is its dotted key ("nodes.fluid").
 class CaseNode {
  public:
-  CaseNode(std::string file, std::string path, YAML::Node node)
-      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)) {}
+  CaseNode(std::string file, std::string path, YAML::Node node, std::string directory = "")
+      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)), directory_(std::move(directory)) {}
 
   static CaseNode load(const std::string& file);
 
@@ -44,6 +44,9 @@ class CaseNode {
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
   std::string key_path(const std::string& key) const;
   const std::string& file() const { return file_; }
+  // A file named in the case, relative to the case's directory: the file's own, or the
+  // top-level `case_directory` the launcher writes into a case derived with --set.
+  std::string resolve_path(const std::string& name) const;
   const std::string& path() const { return path_; }
   const YAML::Node& yaml() const { return node_; }
 
@@ -52,6 +55,7 @@ class CaseNode {
   std::string file_;
   std::string path_;
   YAML::Node node_;
+  std::string directory_;
 };
 
 }  // namespace partita

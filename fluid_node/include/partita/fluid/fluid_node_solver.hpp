@@ -43,6 +43,9 @@ class FluidNodeSolver final : public CoupledSolver {
   bool announce_surface_ = true;
   double free_stream_pressure_ = 0.0, courant_limit_ = 0.0, density_ = 1.0;
   // Coefficients: q = 0.5 rho U^2, area, length, lift and drag directions, moment centre and axis.
+  int steady_iterations_ = 0;       // SIMPLE iterations for the initial steady flow (0: uniform start)
+  double steady_tolerance_ = 1e-6;
+  bool started_steady_ = false;      // a restart or an iteration of step 0 does not redo it
   double reference_velocity_ = 1.0, reference_area_ = 1.0, reference_length_ = 1.0;
   Eigen::Vector3d lift_direction_ = Eigen::Vector3d::UnitZ(), drag_direction_ = Eigen::Vector3d::UnitX();
   Eigen::Vector3d moment_centre_ = Eigen::Vector3d::Zero(), moment_axis_ = Eigen::Vector3d::UnitY();

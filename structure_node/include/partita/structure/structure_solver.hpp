@@ -32,6 +32,7 @@ class StructureSolver final : public CoupledSolver {
   std::vector<std::uint8_t> save_state() const override;
   void restore_state(const std::vector<std::uint8_t>& state) override;
   std::vector<contract::StructuralMesh> structural_meshes() const override;
+  void finish() override;
 
   const ModalModel& modal_model() const { return modal_; }
 
@@ -47,6 +48,11 @@ class StructureSolver final : public CoupledSolver {
   NewmarkParameters newmark_;
   std::unique_ptr<ModalIntegrator> modal_integrator_;
   std::unique_ptr<DirectIntegrator> direct_integrator_;
+  int span_every_ = 0;     // write the spanwise deflection and twist every this many steps
+  std::string span_path_;  // <output>/<instance>_span.csv
+  std::string span_rows_;  // rows of the step being computed, written when the next step starts
+  std::uint32_t span_step_ = 0;
+  void flush_span();
 };
 
 }  // namespace partita::structure

@@ -1,0 +1,57 @@
+// The beam model of the AGARD 445.6 weakened model 3 in the cases (scripts/agard_beam,
+// docs/agard.md) against Yates' natural frequencies (../shared/reference/agard445.md):
+// the first two within 5 %, the next two within 10 %. Also the static-equilibrium monitor
+// the coupled runs are judged by: zero for q = K^-1 F, not zero away from it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "partita/structure/structure_solver.hpp"
+
+#ifndef PARTITA_CASES_DIR
+#error "PARTITA_CASES_DIR must name the cases directory"
+#endif
+
+namespace partita::structure {
+namespace {
+
+TEST(AgardBeam, NaturalFrequenciesMatchYates) {
+  const auto c = CaseNode::load(std::string(PARTITA_CASES_DIR) + "/agard445/aoa1.yaml");
+  StructureSolver s(c.child("nodes").child("structure"), "structure", "");
+  const auto& m = s.modal_model();
+  ASSERT_EQ(m.modes(), 30);  // all of them, as the seed
+  const double yates[4] = {9.5992, 38.165, 48.348, 91.545};
+  const double tolerance[4] = {0.05, 0.05, 0.10, 0.10};
+  for (int i = 0; i < 4; ++i) {
+    const double f = m.omega(i) / (2 * M_PI);
+    EXPECT_NEAR(f / yates[i], 1.0, tolerance[i]) << "mode " << i + 1 << ": " << f << " Hz";
+  }
+  // The fit reproduces the two fitted frequencies closely; the next two are predictions.
+  EXPECT_NEAR(m.omega(0) / (2 * M_PI), yates[0], 0.01);
+  EXPECT_NEAR(m.omega(1) / (2 * M_PI), yates[1], 0.05);
+}
+
+TEST(AgardBeam, StaticResidualVanishesAtEquilibrium) {
+  const auto c = CaseNode::load(std::string(PARTITA_CASES_DIR) + "/agard445/aoa1.yaml");
+  StructureSolver s(c.child("nodes").child("structure"), "structure", "");
+  const auto points = s.modal_model().points.size();
+  // A constant tip load and heavy damping: Newmark settles on K q = F, where the residual
+  // must vanish; right after the load is applied it is of order one.
+  std::vector<double> load(6 * points, 0.0);
+  load[6 * (points - 1) + 2] = 1.0;
+  FieldSet in, out;
+  in.set(topics::kStructuralLoads, "agard_beam", load);
+  std::vector<double> residual;
+  for (std::uint32_t n = 0; n <= 10000; ++n) {
+    Monitors mon;
+    s.compute("dynamics", StepInfo{n, 0, n * 1e-3, 1e-3}, in, out, mon);
+    for (const auto& [name, value] : mon.values())
+      if (name == "static_residual") residual.push_back(value);
+  }
+  ASSERT_EQ(residual.size(), 10001u);
+  EXPECT_GT(residual[1], 0.1);
+  EXPECT_LT(residual.back(), 1e-8) << residual[1000] << " at 1 s";
+}
+
+}  // namespace
+}  // namespace partita::structure
