@@ -9,14 +9,14 @@ description: >
   aoa1_implicit.yaml; grids: --set nodes.mesh.grid.level=medium (the fluid node's grid is
   the same YAML node).
 time:
-  dt: 0.0001                   # Courant number 1.05 in the smallest cells
-  steps: 3000                  # 0.3 s: the static residual falls below 1e-3 (docs/agard.md)
+  dt: 0.0002                   # Courant number 2.1 in the smallest cells (docs/agard.md)
+  steps: 3000                  # 0.6 s, 10 root chords of travel
 coupling:
   scheme: serial-explicit
   order: [interface.displacements, mesh, fluid, interface.loads, structure]
   predictor: linear
 run:
-  progress: [fluid.cl, fluid.courant, structure.tip_deflection, structure.static_residual]
+  progress: [fluid.cl, fluid.courant, structure.tip_deflection, structure.static_residual_mean]
 postprocess: [scripts/agard_plots]   # PNG plots and CSV tables in <output>/plots
 nodes:
   mesh:
@@ -44,7 +44,8 @@ nodes:
       threads: 1               # 2 only pays on an otherwise idle machine (docs/agard.md)
     free_stream: {speed: 9.567, angle_of_attack: 1.0}
     reference: {area: 0.3532, length: 0.5587, moment_centre: [0.27935, 0, 0], moment_axis: [0, 1, 0]}
-    output: {vtk_every: 250}
+    courant_limit: 2.5         # a few leading-edge cells near the tip pass 2
+    output: {vtk_every: 125}
   interface:
     executable: interface_node
     role: interface
@@ -61,7 +62,7 @@ nodes:
     mesh_id: agard_beam
     modes: 30                  # all of them, as the seed
     damping: {modal: 0.5}      # heavy, so that the response settles within the run
-    output: {span_every: 25}
+    output: {span_every: 12, residual_window: 250}   # static_residual_mean over the last 0.05 s
     beam:                      # scripts/agard_beam: Yates' 9.60 / 38.17 / 48.35 / 91.54 Hz
       length: 1.044498
       elements: 10

@@ -163,6 +163,7 @@ class Coordinator {
     iterations_csv_ << "step,iteration,field,absolute,relative\n";
     timings_csv_ << "step,iterations,wall_time";
     for (const auto& e : expected_) timings_csv_ << "," << e;
+    for (const auto& e : expected_) timings_csv_ << "," << e << ".compute";
     timings_csv_ << "\n";
   }
 
@@ -223,6 +224,7 @@ class Coordinator {
   }
 
   void record_iteration(std::uint32_t step, std::uint32_t k, const std::map<std::string, contract::StepReport>& reps) {
+    for (const auto& [name, rep] : reps) compute_in_step_[name] += rep.compute_time();
     for (const auto& [name, rep] : reps)
       for (const auto& r : rep.residuals())
         iterations_csv_ << fmt::format("{},{},{},{:.17g},{:.17g}\n", step, k, r.field(), r.absolute(), r.relative());
@@ -249,6 +251,8 @@ class Coordinator {
     iterations_csv_.flush();
     timings_csv_ << fmt::format("{},{},{:.6f}", step, iterations, wall);
     for (const auto& e : expected_) timings_csv_ << fmt::format(",{:.6f}", reps.at(e).wall_time());
+    for (const auto& e : expected_) timings_csv_ << fmt::format(",{:.6f}", compute_in_step_[e]);
+    compute_in_step_.clear();
     timings_csv_ << "\n";
     timings_csv_.flush();
 
@@ -399,6 +403,7 @@ class Coordinator {
   long first_step_ = 0;
   Clock::time_point start_ = Clock::now(), last_progress_ = Clock::now();
   std::ofstream monitors_csv_, iterations_csv_, timings_csv_;
+  std::map<std::string, double> compute_in_step_;  // solver seconds per node, summed over the step's iterations
   std::vector<std::string> monitor_columns_;
   std::vector<std::pair<std::string, double>> last_values_;
 };

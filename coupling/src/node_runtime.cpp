@@ -310,7 +310,7 @@ class Runtime {
     return cmd.argument() + "/" + options_.instance + ".state";
   }
   void report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,
-              double wall, const std::vector<contract::Residual>& residuals = {});
+              double wall, const std::vector<contract::Residual>& residuals = {}, double compute = 0.0);
   void fail(const contract::StepCommand& cmd, const std::string& message) {
     spdlog::error("{}: {}", options_.instance, message);
     report(cmd, contract::FAILED, message, 0.0);
@@ -403,6 +403,7 @@ static std::vector<double> take_input(std::map<std::tuple<std::string, std::stri
 
 void Runtime::execute(const contract::StepCommand& cmd) {
   const auto t0 = Clock::now();
+  double compute_seconds = 0.0;  // inside the solver, summed over stages
   const bool advance = cmd.action() == contract::ADVANCE;
   if (cmd.action() != contract::ADVANCE && cmd.action() != contract::ITERATE)
     throw NodeFailure(fmt::format("command {} at step {} is not supported by this node", static_cast<int>(cmd.action()),
@@ -482,8 +483,10 @@ void Runtime::execute(const contract::StepCommand& cmd) {
       inputs.set(b.topic, b.mesh_id, std::move(v));
     }
     FieldSet outputs;
+    const auto compute_start = Clock::now();
     try {
       solver_.compute(stage.name, info, inputs, outputs, monitors_);
+      compute_seconds += std::chrono::duration<double>(Clock::now() - compute_start).count();
     } catch (const std::exception& e) {
       throw NodeFailure(fmt::format("solver error in stage '{}' at step {} iteration {}: {}", stage.name, cmd.step(),
                                     cmd.iteration(), e.what()));
@@ -526,7 +529,7 @@ void Runtime::execute(const contract::StepCommand& cmd) {
     }
     if (step_ == 0) feedback_used_ = feedback_output_;
   }
-  report(cmd, contract::DONE, "", std::chrono::duration<double>(Clock::now() - t0).count(), residuals);
+  report(cmd, contract::DONE, "", std::chrono::duration<double>(Clock::now() - t0).count(), residuals, compute_seconds);
 }
 
 // Restart file: the accepted state of step n, solver and coupling runtime alike.
@@ -594,7 +597,7 @@ void Runtime::read_restart(const contract::StepCommand& cmd) {
 }
 
 void Runtime::report(const contract::StepCommand& cmd, contract::Status status, const std::string& message,
-                     double wall, const std::vector<contract::Residual>& residuals) {
+                     double wall, const std::vector<contract::Residual>& residuals, double compute) {
   contract::StepReport r;
   r.run_id(options_.run_id);
   r.sequence_number(cmd.sequence_number());
@@ -611,6 +614,7 @@ void Runtime::report(const contract::StepCommand& cmd, contract::Status status, 
     r.monitors().push_back(m);
   }
   r.wall_time(wall);
+  r.compute_time(compute);
   report_writer_.write(r);
 }
 

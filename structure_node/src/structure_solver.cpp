@@ -170,7 +170,9 @@ StructureSolver::StructureSolver(const CaseNode& n, const std::string& instance,
                  modal_.modes() > 8 ? ", ..." : "");
   }
   const CaseNode out = n.optional_child("output");
-  out.reject_unknown_keys({"span_every"});
+  out.reject_unknown_keys({"span_every", "residual_window"});
+  residual_window_ = static_cast<int>(out.get_int("residual_window", 0));
+  if (residual_window_ < 0) out.fail("residual_window", "must not be negative (0: no mean residual)");
   span_every_ = static_cast<int>(out.get_int("span_every", 0));
   if (span_every_ < 0) out.fail("span_every", "must not be negative (0: no spanwise history)");
   if (span_every_ > 0 && !output_dir.empty()) {
@@ -255,6 +257,21 @@ void StructureSolver::compute(const std::string&, const StepInfo& step, const Fi
     const Eigen::VectorXd f = structure_->T.transpose() * F;
     const double fn = f.norm();
     monitors.add("static_residual", fn > 0 ? (structure_->K * q - f).norm() / fn : 0.0);
+    if (residual_window_ > 0) {
+      // The same for the means of q and of the load over the last residual_window steps:
+      // the equilibrium of the mean state when the loads fluctuate (an unsteady wake).
+      // Implicit coupling computes a step several times: its last iteration counts.
+      if (!window_.empty() && window_.back().step == step.step) window_.pop_back();
+      window_.push_back({step.step, q, f});
+      if (window_.size() > static_cast<std::size_t>(residual_window_)) window_.pop_front();
+      Eigen::VectorXd qm = Eigen::VectorXd::Zero(q.size()), fm = Eigen::VectorXd::Zero(f.size());
+      for (const auto& w : window_) {
+        qm += w.q;
+        fm += w.f;
+      }
+      const double n = static_cast<double>(window_.size()), fmn = fm.norm() / n;
+      monitors.add("static_residual_mean", fmn > 0 ? (structure_->K * qm / n - fm / n).norm() / fmn : 0.0);
+    }
   }
   if (!span_path_.empty()) {
     // Implicit coupling computes a step several times: keep the step's rows until the next

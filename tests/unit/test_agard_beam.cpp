@@ -53,5 +53,31 @@ TEST(AgardBeam, StaticResidualVanishesAtEquilibrium) {
   EXPECT_LT(residual.back(), 1e-8) << residual[1000] << " at 1 s";
 }
 
+TEST(AgardBeam, MeanStaticResidualSeesThroughAFluctuatingLoad) {
+  // A tip load with a 1 % ripple at 5 Hz (below the first mode): the beam follows the ripple
+  // dynamically, so the instantaneous residual stays of order the ripple, while the residual
+  // of the means over one ripple period (200 steps of 1 ms) vanishes once the start is damped.
+  const std::string file = std::string(PARTITA_CASES_DIR) + "/agard445/aoa1.yaml";
+  YAML::Node root = YAML::LoadFile(file);
+  root["nodes"]["structure"]["output"]["residual_window"] = 200;
+  StructureSolver s(CaseNode(file, "nodes.structure", root["nodes"]["structure"]), "structure", "");
+  const auto points = s.modal_model().points.size();
+  double instantaneous = 0, mean = 0;
+  for (std::uint32_t n = 0; n <= 10000; ++n) {
+    std::vector<double> load(6 * points, 0.0);
+    load[6 * (points - 1) + 2] = 1.0 + 0.01 * std::sin(2 * M_PI * 5.0 * n * 1e-3);
+    FieldSet in, out;
+    in.set(topics::kStructuralLoads, "agard_beam", load);
+    Monitors mon;
+    s.compute("dynamics", StepInfo{n, 0, n * 1e-3, 1e-3}, in, out, mon);
+    for (const auto& [name, value] : mon.values()) {
+      if (name == "static_residual") instantaneous = value;
+      if (name == "static_residual_mean") mean = value;
+    }
+  }
+  EXPECT_GT(instantaneous, 1e-3);
+  EXPECT_LT(mean, 1e-5);
+}
+
 }  // namespace
 }  // namespace partita::structure

@@ -4,6 +4,7 @@
 // rotations). The model and the integrator are chosen in the case file alone
 // (docs/structure.md): a beam or a typical section, integrated modally (Newmark) or
 // directly (SUNDIALS IDA), or a modal model read from a file.
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,12 @@ class StructureSolver final : public CoupledSolver {
   std::unique_ptr<ModalIntegrator> modal_integrator_;
   std::unique_ptr<DirectIntegrator> direct_integrator_;
   int span_every_ = 0;     // write the spanwise deflection and twist every this many steps
+  int residual_window_ = 0;  // steps in the mean static residual (0: none)
+  struct WindowEntry {
+    std::uint32_t step;
+    Eigen::VectorXd q, f;
+  };
+  std::deque<WindowEntry> window_;
   std::string span_path_;  // <output>/<instance>_span.csv
   std::string span_rows_;  // rows of the step being computed, written when the next step starts
   std::uint32_t span_step_ = 0;
