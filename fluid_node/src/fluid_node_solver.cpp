@@ -144,7 +144,10 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   if (!output_dir.empty()) {
     output_dir_ = (std::filesystem::path(output_dir) / instance).string();
     std::filesystem::create_directories(output_dir_);
-    if (vtk_every_ > 0) series_ = std::make_unique<mesh::PvdSeries>(output_dir_ + "/flow.pvd");
+    if (vtk_every_ > 0) {
+      series_ = std::make_unique<mesh::PvdSeries>(output_dir_ + "/flow.pvd");
+      wall_series_ = std::make_unique<mesh::PvdSeries>(output_dir_ + "/wall.pvd");
+    }
   }
   spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {} with {} correctors", instance, flow_->mesh().cells(),
                flow_->mesh().faces(), walls_.size(), settings.algorithm == Algorithm::Piso ? "PISO" : "SIMPLE",
@@ -285,6 +288,20 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
     const std::string stem = fmt::format("step-{:06d}", step.step);
     mesh::write_vtm(output_dir_, stem, now, {}, cells);
     series_->add(step.time, stem + ".vtm");
+    // The wall patches alone, as surfaces with the published point pressure: the deforming
+    // wing in ParaView without slicing the volume.
+    mesh::Grid wall;
+    std::vector<std::vector<mesh::VtkField>> wall_fields;
+    for (const auto* p : walls_) {
+      mesh::Block s;
+      s.ni = p->ni + 1, s.nj = p->nj + 1, s.nk = 1, s.name = p->name;
+      const auto& b = now.blocks[static_cast<std::size_t>(p->block)];
+      for (const auto idx : mesh::face_point_indices(b, p->face)) s.points.push_back(b.points[idx]);
+      wall.blocks.push_back(std::move(s));
+      wall_fields.push_back({mesh::VtkField{"pressure", 1, point_pressure(*p)}});
+    }
+    mesh::write_vtm(output_dir_, "wall-" + stem, wall, wall_fields);
+    wall_series_->add(step.time, "wall-" + stem + ".vtm");
   }
 }
 

@@ -89,7 +89,13 @@ class Agard(unittest.TestCase):
     def test_plots_are_written_from_a_run_started_from_a_steady_flow(self):
         case = shortened(steps=10)
         case["nodes"]["fluid"]["initial"] = {"steady_iterations": 30}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 5
         out, rows = run(case, "plots")
+        # ParaView series of the flow and of the wall surfaces, steps 0, 5, 10.
+        for series in ("flow.pvd", "wall.pvd"):
+            with open(os.path.join(out, "fluid", series)) as f:
+                self.assertEqual(f.read().count("<DataSet "), 3, series)
+        self.assertTrue(os.path.exists(os.path.join(out, "fluid", "wall-step-000010", "block-2.vts")))
         # Step 0 is the SIMPLE solution around the undeformed wing, not the uniform flow.
         self.assertIn("initial steady flow: 30 SIMPLE iterations", h.log(out, "fluid"))
         self.assertGreater(h.column(rows, "fluid.cl")[0], 0.01)

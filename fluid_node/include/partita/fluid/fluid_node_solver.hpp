@@ -51,6 +51,7 @@ class FluidNodeSolver final : public CoupledSolver {
   Eigen::Vector3d moment_centre_ = Eigen::Vector3d::Zero(), moment_axis_ = Eigen::Vector3d::UnitY();
   int vtk_every_ = 0;
   std::unique_ptr<mesh::PvdSeries> series_;
+  std::unique_ptr<mesh::PvdSeries> wall_series_;  // the wall patches with their pressure
   bool warned_courant_ = false;
 };
 
