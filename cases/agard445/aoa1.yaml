@@ -6,8 +6,8 @@ description: >
   (rigid links) -> mesh node (master/slave + TFI) -> fluid. Five processes over DDS under
   the coordinator. Air at Re 3.66e5 on the root chord (the seed's). The README's main job;
   docs/agard.md. Other angles: agard445/aoa3.yaml, aoa5.yaml; implicit coupling:
-  aoa1_implicit.yaml; grids: --set nodes.mesh.grid.level=medium (the fluid node's grid is
-  the same YAML node).
+  aoa1_implicit.yaml; grids: --set nodes.mesh.grid.level=medium --set time.dt=5e-5 (the
+  fluid node's grid is the same YAML node; PISO diverges at 1e-4 on the medium grid).
 time:
   dt: 0.0002                   # Courant number 2.1 in the smallest cells (docs/agard.md)
   steps: 3000                  # 0.6 s, 10 root chords of travel

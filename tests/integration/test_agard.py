@@ -55,8 +55,10 @@ class Agard(unittest.TestCase):
         self.assertEqual(len(ref), len(rows))
         for name in COLUMNS:
             got, want = h.column(rows, name), np.array([float(r[name]) for r in ref])
-            scale = np.abs(want).max()
-            self.assertLess(np.abs(got - want).max(), TOLERANCE * scale, name)
+            # Each value to TOLERANCE of itself (the start-up spike would hide the later C_L
+            # in a scale taken over the history); values near zero to 1e-12 of the largest.
+            allowed = TOLERANCE * np.abs(want) + 1e-12 * np.abs(want).max()
+            self.assertTrue(np.all(np.abs(got - want) <= allowed), name)
         # Physics the reference must also show: 1 degree lifts the wing and bends it up, the
         # flow stays divergence-free, the grid stays healthy.
         self.assertGreater(h.column(rows, "fluid.cl")[-1], 0.02)
@@ -72,7 +74,8 @@ class Agard(unittest.TestCase):
     def test_lift_and_deflection_are_proportional_to_the_angle_of_attack(self):
         # The linear range: 0.5, 1 and 2 degrees, 40 steps (8 ms) after the impulsive start.
         # Measured: C_L / alpha 0.04459, 0.04521, 0.04552 per degree (the slope grows by 1.4 %
-        # and 0.7 %), tip deflection / alpha within 0.5 %; C_L at 0 degrees stays below 3e-5.
+        # and 0.7 %), tip deflection / alpha within 0.5 % (and C_L at 0 degrees, measured once,
+        # below 3e-5: the numerical asymmetry of the grid and solvers is no offset).
         # At 3 and 5 degrees the thin section's leading edge separates: docs/agard.md.
         results = {}
         for angle in (0.5, 1.0, 2.0):

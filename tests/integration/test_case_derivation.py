@@ -46,6 +46,8 @@ class CaseDerivation(unittest.TestCase):
                       "--set", "nodes.fluid.mass=2.0", ns=ns)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertEqual(steps_recorded(out), 5)
+        with open(os.path.join(out, "case.yaml")) as f:
+            self.assertEqual(yaml.safe_load(f)["nodes"]["fluid"]["mass"], 2.0)
         with open(marker) as f:
             self.assertEqual(f.read().strip(), out)  # the output directory as its last argument
 
@@ -63,6 +65,16 @@ class CaseDerivation(unittest.TestCase):
         r = h.run(loop, out)
         self.assertEqual(r.returncode, 2)
         self.assertIn("includes itself", r.stderr)
+        with open(os.path.join(self.tmp, "a.yaml"), "w") as f:
+            f.write("base: b.yaml\n")
+        with open(os.path.join(self.tmp, "b.yaml"), "w") as f:
+            f.write("base: a.yaml\n")
+        r = h.run(os.path.join(self.tmp, "a.yaml"), out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("includes itself", r.stderr)
+        r = h.run(self.base, out, "--set", "postprocess=scripts/agard_plots")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("key 'postprocess'", r.stderr)
         # A node handed a derived case directly (not through the launcher) says what to do.
         derived = os.path.join(self.tmp, "derived.yaml")
         with open(derived, "w") as f:

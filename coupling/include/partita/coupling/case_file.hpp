@@ -2,6 +2,7 @@
 // Case-file access with errors that name the file, the key and the problem.
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,7 +18,8 @@ class ConfigError : public std::runtime_error {
 class CaseNode {
  public:
   CaseNode(std::string file, std::string path, YAML::Node node, std::string directory = "")
-      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)), directory_(std::move(directory)) {}
+      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)),
+        directory_(directory.empty() ? std::filesystem::path(file_).parent_path().string() : std::move(directory)) {}
 
   static CaseNode load(const std::string& file);
 
