@@ -51,34 +51,27 @@ class CaseDerivation(unittest.TestCase):
         with open(marker) as f:
             self.assertEqual(f.read().strip(), out)  # the output directory as its last argument
 
+    def rejected(self, case, *extra, message):
+        """The launcher refuses the case (exit 2) before starting anything, saying `message`."""
+        r = h.run(case, os.path.join(self.tmp, "run"), *extra)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn(message, r.stderr)
+
+    def write(self, name, text):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
     def test_bad_derivations_are_named(self):
-        out = os.path.join(self.tmp, "run")
-        r = h.run(self.base, out, "--set", "time.steps.count=3")
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("'time.steps' in", r.stderr)
-        r = h.run(self.base, out, "--set", "timesteps")
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("expected KEY=VALUE", r.stderr)
-        loop = os.path.join(self.tmp, "loop.yaml")
-        with open(loop, "w") as f:
-            f.write("base: loop.yaml\n")
-        r = h.run(loop, out)
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("includes itself", r.stderr)
-        with open(os.path.join(self.tmp, "a.yaml"), "w") as f:
-            f.write("base: b.yaml\n")
-        with open(os.path.join(self.tmp, "b.yaml"), "w") as f:
-            f.write("base: a.yaml\n")
-        r = h.run(os.path.join(self.tmp, "a.yaml"), out)
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("includes itself", r.stderr)
-        r = h.run(self.base, out, "--set", "postprocess=scripts/agard_plots")
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("key 'postprocess'", r.stderr)
+        self.rejected(self.base, "--set", "time.steps.count=3", message="'time.steps' in")
+        self.rejected(self.base, "--set", "timesteps", message="expected KEY=VALUE")
+        self.rejected(self.write("loop.yaml", "base: loop.yaml\n"), message="includes itself")
+        self.write("b.yaml", "base: a.yaml\n")
+        self.rejected(self.write("a.yaml", "base: b.yaml\n"), message="includes itself")
+        self.rejected(self.base, "--set", "postprocess=scripts/agard_plots", message="key 'postprocess'")
         # A node handed a derived case directly (not through the launcher) says what to do.
-        derived = os.path.join(self.tmp, "derived.yaml")
-        with open(derived, "w") as f:
-            f.write("base: base.yaml\n")
+        derived = self.write("derived.yaml", "base: base.yaml\n")
         r = subprocess.run([os.path.join(h.BIN, "oscillator_node"), "--case", derived, "--instance", "fluid",
                             "--run-id", "x", "--check"], capture_output=True, text=True)
         self.assertNotEqual(r.returncode, 0)
