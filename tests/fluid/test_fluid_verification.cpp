@@ -102,14 +102,14 @@ double poiseuille_error(double skew, int blocks, int ny) {
 }
 
 TEST(Poiseuille, ParabolicProfileOnASkewedGridAndAcrossABlockInterface) {
-  // 20 cells across keeps CI short; the error is second order (40 cells: 0.064 %,
-  // docs/fluid.md), and a 30-degree skew or a block interface adds nothing measurable.
-  const double straight = poiseuille_error(0.0, 1, 20), skewed = poiseuille_error(30.0, 1, 20),
-               two_blocks = poiseuille_error(30.0, 2, 20);
-  std::printf("Poiseuille, 20 cells across: largest error / u_max: orthogonal %.5f, skewed 30 deg %.5f, skewed, two blocks %.5f\n",
+  // 40 cells across: the 0.1 % (20 cells give about 0.25 %: second order), and a
+  // 30-degree skew or a block interface adds nothing measurable.
+  const double straight = poiseuille_error(0.0, 1, 40), skewed = poiseuille_error(30.0, 1, 40),
+               two_blocks = poiseuille_error(30.0, 2, 40);
+  std::printf("Poiseuille, 40 cells across: largest error / u_max: orthogonal %.5f, skewed 30 deg %.5f, skewed, two blocks %.5f\n",
               straight, skewed, two_blocks);
-  EXPECT_LT(straight, 3e-3);
-  EXPECT_LT(skewed, 3e-3);
+  EXPECT_LT(straight, 1e-3);
+  EXPECT_LT(skewed, 1e-3);
   EXPECT_LT(std::abs(skewed - straight), 2e-4);
   EXPECT_NEAR(two_blocks, skewed, 1e-9);  // the interface costs nothing
 }
