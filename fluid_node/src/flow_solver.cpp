@@ -58,9 +58,7 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(gr
   fixed_pressure_.assign(B, 0);
   rAU_.assign(N, 0.0);
   for (std::size_t f = 0; f < F; ++f)  // the reference grid's orthogonal face coefficients
-    agglomeration_weights_.push_back(mesh_.area[f].squaredNorm() /
-                                     mesh_.area[f].dot(mesh_.centre[static_cast<std::size_t>(mesh_.neighbour[f])] -
-                                                       mesh_.centre[static_cast<std::size_t>(mesh_.owner[f])]));
+    agglomeration_weights_.push_back(mesh_.area[f].squaredNorm() / mesh_.area[f].dot(mesh_.delta[f]));
   A_.owner = &mesh_.owner;
   A_.neighbour = &mesh_.neighbour;
   A_.resize(N, F);
@@ -68,7 +66,6 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(gr
     const bool needs_value = p.kind == Boundary::Lid || p.kind == Boundary::Inlet || p.kind == Boundary::FarField;
     if (needs_value && !settings_.patches.count(p.name) && !settings_.patches.count(mesh::boundary_name(p.kind)))
       throw std::runtime_error(fmt::format("flow solver: patch '{}' ({}) needs a velocity", p.name, mesh::boundary_name(p.kind)));
-    if (p.kind == Boundary::Periodic) throw std::runtime_error(fmt::format("flow solver: periodic patch '{}' is not supported yet", p.name));
   }
   for (const auto& [name, value] : settings_.patches)
     if (std::none_of(mesh_.patches.begin(), mesh_.patches.end(),
@@ -254,7 +251,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const Eigen::Vector3d& S = mesh_.area[f];
-    const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+    const Eigen::Vector3d& d = mesh_.delta[f];
     const double k = S.squaredNorm() / S.dot(d);
     double D = mu * k;
     const double m = rho * (flux_[f] - gflux_[f]);
@@ -296,6 +293,9 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
       }
     }
   }
+  slip_faces_.clear();
+  slip_coefficient_.clear();
+  for (auto& v : slip_velocity_) v.clear();
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     const Eigen::Vector3d& S = mesh_.boundary_area[f];
@@ -310,6 +310,12 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     A_.diag[P] += D + std::max(m, 0.0);
     const Eigen::Vector3d cross = S - k * d;  // non-orthogonal part, with the cell gradient
     for (int c = 0; c < 3; ++c) source_[c][P] += (D - std::min(m, 0.0)) * ub_[c][f] + mu * cross.dot(grad[c][P]);
+    const Boundary kind = mesh_.patches[static_cast<std::size_t>(mesh_.boundary_patch[f])].kind;
+    if (kind == Boundary::Symmetry || kind == Boundary::Slip) {  // its ub follows the cell: see refresh_slip_sources
+      slip_faces_.push_back(f);
+      slip_coefficient_.push_back(D - std::min(m, 0.0));
+      for (int c = 0; c < 3; ++c) slip_velocity_[c].push_back(ub_[c][f]);
+    }
   }
   // Time derivative: backward Euler, or BDF2 with the second-order GCL schemes.
   time_coefficient_ = time_coefficient_old_ = 0.0;
@@ -333,6 +339,26 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     }
   }
   for (std::size_t c = 0; c < N; ++c) rAU_[c] = mesh_.volume[c] / A_.diag[c];
+}
+
+void FlowSolver::refresh_slip_sources() {
+  // A symmetry or slip face's velocity is its cell's tangential velocity, in the momentum
+  // source as coefficient x ub since assembly. PISO solves momentum once per step, so
+  // before each corrector that ub is brought up to the current cell velocity (SIMPLE
+  // reassembles every outer iteration). Left at the start-of-step value, it acts as extra
+  // inertia of 2 nu dt / dz^2 per face: a one-cell-thick periodic Taylor-Green vortex
+  // decayed 17 % too slowly at nu dt / dz^2 = 0.05.
+  for (std::size_t q = 0; q < slip_faces_.size(); ++q) {
+    const std::size_t f = slip_faces_[q];
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d n = mesh_.boundary_area[f].normalized();
+    const Eigen::Vector3d uP = velocity(P);
+    const Eigen::Vector3d ub = uP - uP.dot(n) * n;
+    for (int c = 0; c < 3; ++c) {
+      source_[c][P] += slip_coefficient_[q] * (ub(c) - slip_velocity_[c][q]);
+      slip_velocity_[c][q] = ub(c);
+    }
+  }
 }
 
 double FlowSolver::solve_momentum() {
@@ -455,7 +481,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
                          (w * (A_.diag[o] + rowsum[o]) + (1 - w) * (A_.diag[n] + rowsum[n]))
                    : w * rA[o] + (1 - w) * rA[n];
       const Eigen::Vector3d& S = mesh_.area[f];
-      const double k = S.squaredNorm() / S.dot(mesh_.centre[n] - mesh_.centre[o]);
+      const double k = S.squaredNorm() / S.dot(mesh_.delta[f]);
       phi[f] += (rAf[f] - rAUf[f]) * k * (p_[n] - p_[o]);
     }
     auto& gp0 = work_.gradient;
@@ -484,7 +510,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const Eigen::Vector3d& S = mesh_.area[f];
-    const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+    const Eigen::Vector3d& d = mesh_.delta[f];
     coef[f] = rAf[f] * S.squaredNorm() / S.dot(d);
     L.diag[o] += coef[f];
     L.diag[n] += coef[f];
@@ -510,7 +536,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const Eigen::Vector3d& S = mesh_.area[f];
-      const Eigen::Vector3d d = mesh_.centre[n] - mesh_.centre[o];
+      const Eigen::Vector3d& d = mesh_.delta[f];
       const Eigen::Vector3d cross = S - S.squaredNorm() / S.dot(d) * d;
       phi_star[f] -= rAf[f] * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
     }
@@ -612,6 +638,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
     assemble_momentum(dt, false);
     s.momentum_residual = solve_momentum();
     for (int corr = 0; corr < settings_.piso_correctors; ++corr) {
+      refresh_slip_sources();
       const double r = correct_pressure(dt, false, s.pressure_iterations, corr + 1 == settings_.piso_correctors);
       if (corr == 0) s.pressure_residual = r;
     }
@@ -681,7 +708,7 @@ double FlowSolver::diffusion_number(double dt) const {
   std::vector<double> sum(mesh_.cells(), 0.0);
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
-    const double k = mesh_.area[f].squaredNorm() / mesh_.area[f].dot(mesh_.centre[n] - mesh_.centre[o]);
+    const double k = mesh_.area[f].squaredNorm() / mesh_.area[f].dot(mesh_.delta[f]);
     sum[o] += k;
     sum[n] += k;
   }
@@ -702,6 +729,8 @@ std::vector<std::uint8_t> FlowSolver::save_state() const {
   w.u64(steps_);
   for (const auto* v : checkpoint_fields(*this))
     w.vector(Eigen::Map<const Eigen::VectorXd>(v->data(), static_cast<Eigen::Index>(v->size())));
+  for (const auto* v : checkpoint_vectors(*this))
+    w.vector(Eigen::Map<const Eigen::VectorXd>((*v)[0].data(), static_cast<Eigen::Index>(3 * v->size())));
   // The grid of this time level: the next step's grid motion starts from it.
   w.vector(Eigen::Map<const Eigen::VectorXd>(mesh_.points[0].data(), static_cast<Eigen::Index>(3 * mesh_.points.size())));
   return w.data();
@@ -714,6 +743,11 @@ void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
     const Eigen::VectorXd x = r.vector();
     if (static_cast<std::size_t>(x.size()) != v->size()) throw std::runtime_error("flow solver checkpoint: wrong size");
     std::copy(x.data(), x.data() + x.size(), v->begin());
+  }
+  for (auto* v : checkpoint_vectors(*this)) {
+    const Eigen::VectorXd x = r.vector();
+    if (static_cast<std::size_t>(x.size()) != 3 * v->size()) throw std::runtime_error("flow solver checkpoint: wrong size");
+    for (std::size_t i = 0; i < v->size(); ++i) (*v)[i] = x.segment<3>(static_cast<Eigen::Index>(3 * i));
   }
   const Eigen::VectorXd xyz = r.vector();
   if (static_cast<std::size_t>(xyz.size()) != 3 * mesh_.points.size() || !r.at_end())

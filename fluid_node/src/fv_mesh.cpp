@@ -65,6 +65,8 @@ FvMesh::FvMesh(const mesh::Grid& g) {
   struct RawFace {
     int o, n;
     std::array<std::size_t, 4> pts;
+    bool periodic = false;
+    std::array<std::size_t, 4> far{};  // periodic: the corners on the neighbour's side
   };
   std::vector<RawFace> raw;
   for (std::size_t bl = 0; bl < g.blocks.size(); ++bl) {
@@ -104,7 +106,9 @@ FvMesh::FvMesh(const mesh::Grid& g) {
   };
   std::vector<std::array<bool, 6>> joined(g.blocks.size());
   for (auto& jn : joined) jn.fill(false);
-  for (const auto& itf : g.interfaces) {
+  // Joins face_a of block a to face_b of block b cell by cell (an interface, or a
+  // periodic pair whose face_b is face_a translated).
+  auto join = [&](const mesh::Interface& itf, bool periodic) {
     joined[static_cast<std::size_t>(itf.a)][static_cast<std::size_t>(itf.face_a)] = true;
     joined[static_cast<std::size_t>(itf.b)][static_cast<std::size_t>(itf.face_b)] = true;
     const auto& B = g.blocks[static_cast<std::size_t>(itf.b)];
@@ -115,8 +119,10 @@ FvMesh::FvMesh(const mesh::Grid& g) {
     const int axis_b = itf.face_b / 2;
     for (const auto& [cl, pts] : face_cells(static_cast<std::size_t>(itf.a), itf.face_a)) {
       int lo[3] = {1 << 30, 1 << 30, 1 << 30};
-      for (const auto gp : pts) {
-        const std::size_t bp = partner[gp];
+      std::array<std::size_t, 4> far{};
+      for (std::size_t q = 0; q < 4; ++q) {
+        const std::size_t bp = partner[pts[q]];
+        far[q] = point_offset_[static_cast<std::size_t>(itf.b)] + bp;
         const int i = static_cast<int>(bp % static_cast<std::size_t>(B.ni));
         const int j = static_cast<int>((bp / static_cast<std::size_t>(B.ni)) % static_cast<std::size_t>(B.nj));
         const int k = static_cast<int>(bp / (static_cast<std::size_t>(B.ni) * static_cast<std::size_t>(B.nj)));
@@ -127,16 +133,21 @@ FvMesh::FvMesh(const mesh::Grid& g) {
       if (itf.face_b % 2 == 1) lo[axis_b] = dims_[static_cast<std::size_t>(itf.b)][static_cast<std::size_t>(axis_b)] - 1;
       const std::size_t other = cell(itf.b, lo[0], lo[1], lo[2]);
       // pts are outward from block a's cell: from the a-cell to the b-cell.
-      raw.push_back({static_cast<int>(cl), static_cast<int>(other), pts});
+      raw.push_back({static_cast<int>(cl), static_cast<int>(other), pts, periodic, far});
     }
-  }
+  };
+  for (const auto& itf : g.interfaces) join(itf, false);
+  for (const auto& pair : mesh::find_periodic_pairs(g, mesh::default_tolerance(g))) join(pair.faces, true);
   for (auto& f : raw)
     if (f.o > f.n) {
       std::swap(f.o, f.n);
+      if (f.periodic) std::swap(f.pts, f.far);  // the face points stay on the owner's side
       std::reverse(f.pts.begin(), f.pts.end());
+      std::reverse(f.far.begin(), f.far.end());
     }
   std::sort(raw.begin(), raw.end(), [](const RawFace& x, const RawFace& y) { return x.o != y.o ? x.o < y.o : x.n < y.n; });
   for (const auto& f : raw) {
+    if (f.periodic) periodic_faces_.emplace_back(owner.size(), f.far);
     owner.push_back(f.o);
     neighbour.push_back(f.n);
     face_points.push_back(f.pts);
@@ -217,13 +228,20 @@ void FvMesh::compute_geometry() {
   area.resize(nf);
   face_centre.resize(nf);
   weight.resize(nf);
+  delta.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) {
     const auto q = quad(face_points[f]);
     area[f] = quad_area(q);
     face_centre[f] = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-    const auto& P = centre[static_cast<std::size_t>(owner[f])];
-    const auto& N = centre[static_cast<std::size_t>(neighbour[f])];
-    const double dp = (face_centre[f] - P).dot(area[f]), dn = (N - face_centre[f]).dot(area[f]);
+    delta[f] = centre[static_cast<std::size_t>(neighbour[f])] - centre[static_cast<std::size_t>(owner[f])];
+  }
+  for (const auto& [f, far] : periodic_faces_) {  // the neighbour's image next to the owner
+    const auto q = quad(far);
+    delta[f] += face_centre[f] - 0.25 * (q[0] + q[1] + q[2] + q[3]);
+  }
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Eigen::Vector3d& P = centre[static_cast<std::size_t>(owner[f])];
+    const double dp = (face_centre[f] - P).dot(area[f]), dn = (P + delta[f] - face_centre[f]).dot(area[f]);
     weight[f] = dn / (dp + dn);
   }
   const std::size_t nb = boundary_owner.size();

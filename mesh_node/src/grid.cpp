@@ -10,6 +10,7 @@
 #include <iterator>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 
 namespace partita::mesh {
@@ -203,8 +204,10 @@ double default_tolerance(const Grid& g) {
 
 namespace {
 // Tries the eight in-face orientations mapping face fa of block A onto face fb of block B;
-// returns the point map (empty if none matches).
-std::vector<std::size_t> match_faces(const Block& A, int fa, const Block& B, int fb, double tol) {
+// returns the point map (empty if none matches). With an offset, face fa's points are
+// translated by it first (periodic pairs).
+std::vector<std::size_t> match_faces(const Block& A, int fa, const Block& B, int fb, double tol,
+                                     const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
   const auto da = face_dims(A, fa), db = face_dims(B, fb);
   const auto pa = face_point_indices(A, fa), pb = face_point_indices(B, fb);
   if (pa.size() != pb.size()) return {};
@@ -220,7 +223,7 @@ std::vector<std::size_t> match_faces(const Block& A, int fa, const Block& B, int
           const int bp = transpose ? v : u, bq = transpose ? u : v;
           const std::size_t target = pb[static_cast<std::size_t>(bq * db[0] + bp)];
           const std::size_t source = static_cast<std::size_t>(q * da[0] + p);
-          if ((A.points[pa[source]] - B.points[target]).norm() > tol) ok = false;
+          if ((A.points[pa[source]] + offset - B.points[target]).norm() > tol) ok = false;
           map[source] = target;
         }
       if (ok) return map;
@@ -282,6 +285,75 @@ void check_conditions(const Grid& g) {
       if ((c.kind == Boundary::Wall) && c.patch.empty())
         throw std::runtime_error(fmt::format("block {} face {}: a wall needs a patch name", b + 1, face_name(f)));
     }
+  find_periodic_pairs(g, default_tolerance(g));  // throws for a periodic face without a partner
+}
+
+std::vector<PeriodicPair> find_periodic_pairs(const Grid& g, double tol) {
+  struct Face {
+    std::size_t block;
+    int face;
+    Eigen::Vector3d centroid, inward;  // inward: towards the block's next layer of points
+  };
+  std::vector<Face> faces;
+  for (std::size_t b = 0; b < g.blocks.size(); ++b)
+    for (int f = 0; f < kFaces; ++f) {
+      const Block& B = g.blocks[b];
+      if (B.faces[static_cast<std::size_t>(f)].kind != Boundary::Periodic) continue;
+      const int axis = f / 2, step = f % 2 == 0 ? 1 : -1;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero(), inside = Eigen::Vector3d::Zero();
+      const auto ids = face_point_indices(B, f);
+      for (const auto i : ids) {
+        c += B.points[i];
+        int ijk[3] = {static_cast<int>(i % static_cast<std::size_t>(B.ni)),
+                      static_cast<int>((i / static_cast<std::size_t>(B.ni)) % static_cast<std::size_t>(B.nj)),
+                      static_cast<int>(i / (static_cast<std::size_t>(B.ni) * static_cast<std::size_t>(B.nj)))};
+        ijk[axis] += step;
+        inside += B.at(ijk[0], ijk[1], ijk[2]);
+      }
+      const auto n = static_cast<double>(ids.size());
+      faces.push_back({b, f, c / n, (inside - c) / n});
+    }
+  // Every matching pair, then taken greedily.
+  std::vector<PeriodicPair> candidates;
+  std::vector<std::pair<std::size_t, std::size_t>> which;
+  for (std::size_t x = 0; x < faces.size(); ++x)
+    for (std::size_t y = x + 1; y < faces.size(); ++y) {
+      const Eigen::Vector3d offset = faces[y].centroid - faces[x].centroid;
+      if (offset.norm() <= tol) continue;  // coincident faces are an interface, not periodic
+      // The two blocks must lie on opposite sides of their faces, or the translation only
+      // slides a face along its own side (a box split into blocks).
+      if (faces[x].inward.dot(faces[y].inward) >= 0) continue;
+      auto map = match_faces(g.blocks[faces[x].block], faces[x].face, g.blocks[faces[y].block], faces[y].face, tol, offset);
+      if (map.empty()) continue;
+      candidates.push_back({{static_cast<int>(faces[x].block), faces[x].face, static_cast<int>(faces[y].block), faces[y].face, std::move(map)}, offset});
+      which.emplace_back(x, y);
+    }
+  // A periodic direction is one translation shared by all the faces of a side; a face may
+  // also match a neighbour's partner by some other translation (a box split into blocks),
+  // so the translations that pair the most faces go first, then the shortest.
+  std::vector<int> sharing(candidates.size(), 0);
+  for (std::size_t l = 0; l < candidates.size(); ++l)
+    for (const auto& other : candidates) sharing[l] += (candidates[l].offset - other.offset).norm() <= tol ? 1 : 0;
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
+    if (sharing[l] != sharing[r]) return sharing[l] > sharing[r];
+    return candidates[l].offset.norm() < candidates[r].offset.norm() - tol;
+  });
+  std::vector<char> taken(faces.size(), 0);
+  std::vector<PeriodicPair> out;
+  for (const auto c : order) {
+    const auto [x, y] = which[c];
+    if (taken[x] || taken[y]) continue;
+    taken[x] = taken[y] = 1;
+    out.push_back(std::move(candidates[c]));
+  }
+  for (std::size_t x = 0; x < faces.size(); ++x)
+    if (!taken[x])
+      throw std::runtime_error(fmt::format("block {} ({}) face {} is marked periodic but no other periodic face matches it "
+                                           "after a translation",
+                                           faces[x].block + 1, g.blocks[faces[x].block].name, face_name(faces[x].face)));
+  return out;
 }
 
 void write_plot3d_block(const Block& block, const std::string& path, Plot3dFormat format) {

@@ -51,6 +51,67 @@ TEST(FvMesh, CellsAreClosedAndInterfacesBecomeInteriorFaces) {
   EXPECT_NEAR(total, 1.2 * 1.0 * 0.8, 1e-14);
 }
 
+// A skewed box periodic in x and y, one cell thick in z, split into blocks.
+mesh::Grid periodic_box(std::array<int, 3> blocks, double skew) {
+  mesh::BoxSpec box;
+  box.points = {9, 7, 2};
+  box.lengths = {2.0, 1.5, 0.1};
+  box.skew_degrees = skew;
+  box.blocks = blocks;
+  box.faces = {{{Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  return mesh::box_grid(box);
+}
+
+TEST(FvMesh, PeriodicFacesJoinCellsOnePeriodApart) {
+  const double skew = 30, shear = std::tan(skew * M_PI / 180.0);
+  const auto g = periodic_box({2, 2, 1}, skew);
+  // Pairs: i-min of the first block column with i-max of the second, by (2, 0, 0); j-min of
+  // the first row with j-max of the second, by (1.5 tan 30, 1.5, 0) - not the translations
+  // that slide a face along its own side onto its neighbour's.
+  const auto pairs = mesh::find_periodic_pairs(g, mesh::default_tolerance(g));
+  ASSERT_EQ(pairs.size(), 4u);
+  for (const auto& p : pairs) {
+    EXPECT_EQ(p.faces.face_a / 2, p.faces.face_b / 2);
+    EXPECT_NE(p.faces.face_a, p.faces.face_b);
+    const bool i_faces = p.faces.face_a / 2 == 0;
+    const Eigen::Vector3d expected = i_faces ? Eigen::Vector3d(2, 0, 0) : Eigen::Vector3d(1.5 * shear, 1.5, 0);
+    EXPECT_LT((p.offset.cwiseAbs() - expected).norm(), 1e-14);
+  }
+  const FvMesh m(g);
+  EXPECT_EQ(m.cells(), 8u * 6u);
+  EXPECT_EQ(m.boundary_faces(), 2u * 8u * 6u);  // only the two z faces
+  EXPECT_EQ(m.faces(), 2u * 8u * 6u);           // every cell has an x and a y neighbour
+  // Every delta is the same as for the interior faces of its direction: the periodic
+  // neighbour's image sits one cell width away, and the face is half-way.
+  const Eigen::Vector3d dx(0.25, 0, 0), dy(0.25 * shear, 0.25, 0);
+  std::vector<Eigen::Vector3d> sum(m.cells(), Eigen::Vector3d::Zero());
+  for (std::size_t f = 0; f < m.faces(); ++f) {
+    EXPECT_LT(m.owner[f], m.neighbour[f]);
+    const bool j_face = std::abs(m.area[f].x()) < 1e-12;  // a line of constant y
+    const Eigen::Vector3d expected = j_face ? dy : dx;
+    EXPECT_LT(std::min((m.delta[f] - expected).norm(), (m.delta[f] + expected).norm()), 1e-14) << f;
+    EXPECT_GT(m.area[f].dot(m.delta[f]), 0.0);
+    EXPECT_NEAR(m.weight[f], 0.5, 1e-12);
+    sum[static_cast<std::size_t>(m.owner[f])] += m.area[f];
+    sum[static_cast<std::size_t>(m.neighbour[f])] -= m.area[f];
+  }
+  for (std::size_t f = 0; f < m.boundary_faces(); ++f) sum[static_cast<std::size_t>(m.boundary_owner[f])] += m.boundary_area[f];
+  for (const auto& s : sum) EXPECT_LT(s.norm(), 1e-15);
+}
+
+TEST(FvMesh, APeriodicFaceWithoutAPartnerIsRejectedByName) {
+  auto g = periodic_box({1, 1, 1}, 0);
+  g.blocks[0].faces[3] = {Boundary::Wall, "top"};  // j-max no longer periodic: j-min has no partner
+  try {
+    mesh::check_conditions(g);
+    FAIL() << "accepted an unpaired periodic face";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("block 1 (box-1-1-1) face j-min is marked periodic"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(FvMesh{g}, std::runtime_error);
+}
+
 TEST(LinearSolvers, ConjugateGradientsAndBiCgStabSolveAPoissonProblem) {
   const FvMesh m(far_field_box({2, 1, 1}));
   LduMatrix A;
@@ -186,6 +247,47 @@ TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
   auto bad = saved;
   bad.resize(bad.size() - 8);
   EXPECT_THROW(f.restore_state(bad), std::runtime_error);
+}
+
+TEST(FlowCheckpoint, RestoreRepeatsTheStepOnAMovingGridWithEveryGclScheme) {
+  // BDF2 and the second-order GCL schemes reach back a step further (the previous face
+  // areas and grid, the half-step grid fluxes): the checkpoint must hold those too.
+  mesh::BoxSpec box;
+  box.points = {9, 9, 2};
+  box.lengths = {1.0, 1.0, 0.125};
+  box.faces = {{{Boundary::Wall, "left"}, {Boundary::Wall, "right"}, {Boundary::Wall, "bottom"}, {Boundary::Lid, "lid"},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  const mesh::Grid reference = mesh::box_grid(box);
+  auto grid_at = [&](int n) {  // interior points swaying differently every step
+    mesh::Grid g = reference;
+    for (auto& p : g.blocks[0].points) {
+      const double bump = std::sin(M_PI * p.x()) * std::sin(M_PI * p.y());
+      p.x() += 0.03 * bump * std::sin(0.7 * n);
+      p.y() += 0.02 * bump * std::cos(1.3 * n);
+    }
+    return g;
+  };
+  for (auto scheme : {Gcl::FirstOrderImplicit, Gcl::FirstOrderAveraged, Gcl::SecondOrderImplicit, Gcl::SecondOrderAveraged}) {
+    FlowSettings s;
+    s.algorithm = Algorithm::Piso;
+    s.gcl = scheme;
+    s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+    FlowSolver f(reference, s);
+    for (int n = 1; n <= 3; ++n) {
+      const mesh::Grid g = grid_at(n);
+      f.step(0.05, &g);
+    }
+    const auto saved = f.save_state();
+    const mesh::Grid g4 = grid_at(4), g5 = grid_at(5);
+    f.step(0.05, &g4);
+    const auto pressure = f.pressure();
+    const auto volumes = f.volumes();
+    f.step(0.05, &g5);
+    f.restore_state(saved);
+    f.step(0.05, &g4);
+    EXPECT_EQ(f.pressure(), pressure) << static_cast<int>(scheme);
+    EXPECT_EQ(f.volumes(), volumes) << static_cast<int>(scheme);
+  }
 }
 
 }  // namespace

@@ -114,6 +114,78 @@ TEST(Poiseuille, ParabolicProfileOnASkewedGridAndAcrossABlockInterface) {
   EXPECT_NEAR(two_blocks, skewed, 1e-9);  // the interface costs nothing
 }
 
+// The 2-D Taylor-Green vortex on a doubly periodic box (one cell thick, symmetry in z):
+// u = sin x cos y F, v = -cos x sin y F, p = rho/4 (cos 2x + cos 2y) F^2, F = exp(-2 nu t),
+// an exact Navier-Stokes solution. Returns the largest velocity error / F and the largest
+// pressure error (both fields' means removed) / (rho F^2 / 2) at t = 1.
+struct TaylorGreenError {
+  double velocity = 0, pressure = 0, continuity = 0;
+};
+TaylorGreenError taylor_green(int n, double skew, std::array<int, 3> blocks) {
+  // A skewed box (x += y tan phi) is periodic in y by (L_y tan phi, L_y): the vortex fits
+  // when L_y = 2 pi m with m tan phi an integer (m = 2, tan phi = 0.5).
+  const double shear = std::tan(skew * M_PI / 180.0);
+  const int m = skew == 0.0 ? 1 : 2;
+  mesh::BoxSpec box;
+  box.points = {n + 1, m * n + 1, 2};
+  box.lengths = {2 * M_PI, 2 * M_PI * m, 0.1};
+  box.skew_degrees = skew;
+  box.blocks = blocks;
+  box.faces = {{{Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  EXPECT_NEAR(m * shear, std::round(m * shear), 1e-12) << "the skewed box is not periodic for the vortex";
+  FlowSettings s;
+  s.density = 1.0;
+  s.viscosity = 0.1;
+  s.algorithm = Algorithm::Piso;
+  s.convection = Convection::Central;  // second order: the field is smooth and Re = 10
+  s.non_orthogonal_correctors = skew == 0.0 ? 0 : 1;
+  s.pressure_solver.tolerance = 1e-12;
+  FlowSolver f(mesh::box_grid(box), s);
+  f.set_velocity([](const Eigen::Vector3d& x) { return Eigen::Vector3d(std::sin(x.x()) * std::cos(x.y()), -std::cos(x.x()) * std::sin(x.y()), 0); });
+  const double dt = 0.005;
+  StepStats st;
+  for (int k = 0; k < 200; ++k) st = f.step(dt);
+  const double F = std::exp(-2 * s.viscosity / s.density * 1.0);
+  const auto& mesh = f.mesh();
+  std::vector<double> pe(mesh.cells());
+  TaylorGreenError e;
+  for (std::size_t c = 0; c < mesh.cells(); ++c) {
+    const Eigen::Vector3d& x = mesh.centre[c];
+    const Eigen::Vector3d exact(std::sin(x.x()) * std::cos(x.y()) * F, -std::cos(x.x()) * std::sin(x.y()) * F, 0);
+    e.velocity = std::max(e.velocity, (f.velocity(c) - exact).norm() / F);
+    pe[c] = f.pressure(c) - s.density / 4 * (std::cos(2 * x.x()) + std::cos(2 * x.y())) * F * F;
+  }
+  const double mean = std::accumulate(pe.begin(), pe.end(), 0.0) / static_cast<double>(pe.size());
+  for (const double d : pe) e.pressure = std::max(e.pressure, std::abs(d - mean) / (0.5 * s.density * F * F));
+  e.continuity = st.continuity_error;
+  return e;
+}
+
+TEST(TaylorGreen, PeriodicVortexDecaysAsTheExactSolutionWithSecondOrderConvergence) {
+  const double skew = std::atan(0.5) * 180 / M_PI;
+  const auto coarse = taylor_green(16, 0.0, {1, 1, 1}), fine = taylor_green(32, 0.0, {1, 1, 1});
+  const auto skewed_coarse = taylor_green(16, skew, {1, 1, 1}), skewed = taylor_green(32, skew, {1, 1, 1});
+  const auto split = taylor_green(32, 0.0, {2, 2, 1});
+  std::printf("Taylor-Green vortex at t = 1 (nu = 0.1, PISO, central), largest |u - exact| / F and |p - exact| / (rho F^2 / 2):\n"
+              "  orthogonal 16^2 %.2e / %.2e, 32^2 %.2e / %.2e (ratios %.2f / %.2f)\n"
+              "  skewed 26.6 deg 16 x 32 %.2e / %.2e, 32 x 64 %.2e / %.2e (ratios %.2f / %.2f)\n"
+              "  32^2 on 2 x 2 blocks %.2e / %.2e\n",
+              coarse.velocity, coarse.pressure, fine.velocity, fine.pressure, coarse.velocity / fine.velocity,
+              coarse.pressure / fine.pressure, skewed_coarse.velocity, skewed_coarse.pressure, skewed.velocity, skewed.pressure,
+              skewed_coarse.velocity / skewed.velocity, skewed_coarse.pressure / skewed.pressure, split.velocity, split.pressure);
+  EXPECT_LT(fine.velocity, 1e-3);
+  EXPECT_LT(fine.pressure, 2e-2);
+  EXPECT_GT(coarse.velocity / fine.velocity, 3.5);  // second order in space
+  EXPECT_GT(coarse.pressure / fine.pressure, 3.0);
+  EXPECT_LT(skewed.velocity, 2e-2);  // across skewed periodic faces: still second order
+  EXPECT_GT(skewed_coarse.velocity / skewed.velocity, 3.5);
+  EXPECT_GT(skewed_coarse.pressure / skewed.pressure, 3.0);
+  EXPECT_NEAR(split.velocity, fine.velocity, 1e-9);  // periodic pairs across blocks cost nothing
+  EXPECT_NEAR(split.pressure, fine.pressure, 1e-8);
+  for (const auto& e : {coarse, fine, skewed_coarse, skewed, split}) EXPECT_LT(e.continuity, 1e-9);
+}
+
 // The steady cavity by iterated SIMPLE in time: from the steady state reached with
 // dt = 1, continue with dt = 0.1 and 0.01. The time-step-independent interpolation keeps
 // that state (its fixed point does not depend on dt); Rhie-Chow's original moves to a

@@ -103,18 +103,26 @@ class FlowSolver {
   void restore_state(const std::vector<std::uint8_t>& state);
 
  private:
-  // The time-integration state a checkpoint holds (backward-Euler levels), for both
-  // save_state (const) and restore_state.
+  // The time-integration state a checkpoint holds, for both save_state (const) and
+  // restore_state: the current and previous levels (the one before is shifted in from
+  // them at the next step), and what BDF2 and the second-order GCL schemes keep of the
+  // step before: the previous face areas, the grid before, the half-step grid fluxes.
   template <typename Self>
   static auto checkpoint_fields(Self& s) {
-    return std::vector{&s.u_[0], &s.u_[1], &s.u_[2], &s.u_old_[0], &s.u_old_[1], &s.u_old_[2],
-                       &s.p_,    &s.J_,    &s.J_old_, &s.flux_,   &s.flux_old_, &s.bflux_};
+    return std::vector{&s.u_[0], &s.u_[1],  &s.u_[2],         &s.u_old_[0], &s.u_old_[1],        &s.u_old_[2], &s.p_,
+                       &s.J_,    &s.J_old_, &s.flux_,         &s.flux_old_, &s.bflux_,           &s.gflux_half_old_,
+                       &s.bgflux_half_old_};
+  }
+  template <typename Self>
+  static auto checkpoint_vectors(Self& s) {
+    return std::vector{&s.area_old_, &s.points_old2_};
   }
   void move_grid(double dt, const mesh::Grid& grid);
   void update_boundary_values();
   void gradient(const std::vector<double>& phi, const std::vector<double>& boundary, std::vector<Eigen::Vector3d>& g) const;
   void assemble_momentum(double dt, bool relax);
   double solve_momentum();
+  void refresh_slip_sources();
   // One pressure solution from the current momentum matrix; corrects flux, u and p.
   double correct_pressure(double dt, bool relax, int& linear_iterations, bool final = false);
   void compute_hbya();
@@ -152,6 +160,11 @@ class FlowSolver {
   } work_;
   std::array<std::vector<double>, 3> source_;
   std::vector<double> rAU_;  // V / a_P
+  // Symmetry and slip faces of the assembled momentum system: their coefficient and the
+  // boundary velocity the source holds (refresh_slip_sources).
+  std::vector<std::size_t> slip_faces_;
+  std::vector<double> slip_coefficient_;
+  std::array<std::vector<double>, 3> slip_velocity_;
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
   bool have_old2_ = false;
 };

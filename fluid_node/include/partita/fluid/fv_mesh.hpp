@@ -2,7 +2,8 @@
 // Finite-volume view of a multi-block structured grid (seed §3, METHOD.md §1): cells are
 // the hexahedra of every block, faces carry the area vector (the metric row f_i of the
 // seed: the ξ-face area vector for an i-face, etc.), point-matched block interfaces
-// become ordinary interior faces, so nothing is lost across them. Faces are ordered
+// become ordinary interior faces, so nothing is lost across them; so do periodic pairs,
+// whose neighbour sits one period away (delta carries the translation). Faces are ordered
 // owner < neighbour, sorted by owner, so incomplete-Cholesky sweeps run in face order.
 #include <Eigen/Dense>
 
@@ -38,6 +39,9 @@ class FvMesh {
   std::vector<int> owner, neighbour;
   std::vector<Eigen::Vector3d> area, face_centre;   // area points from owner to neighbour
   std::vector<double> weight;                       // linear interpolation weight of the owner
+  // Owner centre to neighbour centre; across a periodic face, to the neighbour's image
+  // translated next to the owner.
+  std::vector<Eigen::Vector3d> delta;
   std::vector<std::array<std::size_t, 4>> face_points;  // corner ids into points, cyclic
   // Boundary faces (outward area).
   std::vector<int> boundary_owner, boundary_patch;
@@ -55,6 +59,9 @@ class FvMesh {
   std::vector<std::size_t> cell_offset_, point_offset_;
   std::vector<std::array<int, 3>> dims_;  // cells per axis and block
   std::vector<std::array<std::size_t, 8>> cell_points_;
+  // Periodic faces: face index and the corners of the same face on the neighbour's side
+  // (face_points are on the owner's side); their centroids give the translation.
+  std::vector<std::pair<std::size_t, std::array<std::size_t, 4>>> periodic_faces_;
 };
 
 // Volume swept by a face whose corners move from `before` to `after` (positive along the

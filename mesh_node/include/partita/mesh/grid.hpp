@@ -103,7 +103,20 @@ std::vector<Interface> find_interfaces(const Grid& grid, double tolerance);
 double default_tolerance(const Grid& grid);
 // Throws naming the first interface whose points no longer coincide within tolerance.
 void check_interfaces(const Grid& grid, double tolerance);
-// Throws naming the block and face of any face without a condition.
+// Throws naming the block and face of any face without a condition, of an `interface`
+// face that meets no other, and of a `periodic` face without a partner.
 void check_conditions(const Grid& grid);
+
+// A periodic pair: face `face_b` of block `b` is face `face_a` of block `a` translated by
+// `offset`, point by point (map as for Interface, in any in-face orientation).
+struct PeriodicPair {
+  Interface faces;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+};
+// Pairs every face marked `periodic` with the one it matches after a translation, its
+// block on the opposite side (the inward directions of the two faces opposed). Where a
+// face could match several, the translation shared by the most pairs wins, then the
+// shortest. Throws naming the block and face of a periodic face left without a partner.
+std::vector<PeriodicPair> find_periodic_pairs(const Grid& grid, double tolerance);
 
 }  // namespace partita::mesh
