@@ -597,7 +597,7 @@ double FlowSolver::continuity_error() const {
   return s / (total + kTiny);
 }
 
-double FlowSolver::courant(double dt) const {
+double FlowSolver::courant(double dt, std::size_t* where) const {
   std::vector<double> out(mesh_.cells(), 0.0);
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
     const double F = std::abs(flux_[f] - gflux_[f]);
@@ -607,7 +607,14 @@ double FlowSolver::courant(double dt) const {
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
     out[static_cast<std::size_t>(mesh_.boundary_owner[f])] += std::abs(bflux_[f] - bgflux_[f]);
   double c = 0;
-  for (std::size_t i = 0; i < out.size(); ++i) c = std::max(c, 0.5 * out[i] * dt / J_[i]);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double ci = 0.5 * out[i] * dt / J_[i];
+    if (ci > c || !std::isfinite(ci)) {
+      c = ci;
+      if (where) *where = i;
+      if (!std::isfinite(ci)) break;
+    }
+  }
   return c;
 }
 
@@ -660,7 +667,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   }
   ++steps_;
   s.continuity_error = continuity_error();
-  s.courant = courant(dt);
+  s.courant = courant(dt, &s.courant_cell);
   return s;
 }
 

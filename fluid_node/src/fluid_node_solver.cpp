@@ -88,7 +88,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
 
 FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "host", "grid", "surface_mesh", "volume_mesh", "flow", "patches", "initial",
-                         "free_stream_pressure", "free_stream", "reference", "courant_limit", "output"});
+                         "free_stream_pressure", "free_stream", "reference", "courant_limit", "courant_stop", "output"});
   grid_ = mesh::grid_from_case(n.child("grid"));
   surface_mesh_ = n.get_string("surface_mesh", "wing");
   volume_mesh_ = n.get_string("volume_mesh", "");
@@ -112,6 +112,11 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   }
   density_ = settings.density;
   courant_limit_ = n.get_double("courant_limit", settings.algorithm == Algorithm::Piso ? 2.0 : 0.0);
+  // Past this the flow is taken to be diverging and the step fails, naming the cell (PISO
+  // grew from Courant 2.6 to 100 within 25 steps on the medium AGARD grid).
+  courant_stop_ = n.get_double("courant_stop", settings.algorithm == Algorithm::Piso ? 10.0 : 0.0);
+  if (courant_limit_ < 0) n.fail("courant_limit", "must not be negative (0: never warn)");
+  if (courant_stop_ < 0) n.fail("courant_stop", "must not be negative (0: never stop)");
   try {
     flow_ = std::make_unique<FlowSolver>(grid_, settings);
   } catch (const std::exception& e) {
@@ -236,6 +241,11 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
     } else {
       st = flow_->step(step.dt);
     }
+    if (courant_stop_ > 0 && !(st.courant <= courant_stop_))
+      throw std::runtime_error(fmt::format(
+          "fluid: Courant number {:.3g} at step {} in {} exceeds courant_stop {}: the flow is diverging (PISO needs "
+          "CFL = O(1)); reduce time.dt (below {:.3g} for Courant 1 at this flow)",
+          st.courant, step.step, flow_->mesh().describe_cell(st.courant_cell), courant_stop_, step.dt / st.courant));
     if (courant_limit_ > 0 && st.courant > courant_limit_ && !warned_courant_) {
       spdlog::warn("fluid: Courant number {:.2f} at step {} exceeds {} — PISO is not reliable past CFL = O(1) (seed "
                    "§3; METHOD.md §9): reduce time.dt",

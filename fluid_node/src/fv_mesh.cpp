@@ -185,6 +185,15 @@ std::size_t FvMesh::cell(int block, int i, int j, int k) const {
          static_cast<std::size_t>((k * d[1] + j) * d[0] + i);
 }
 
+std::string FvMesh::describe_cell(std::size_t c) const {
+  const auto bl = static_cast<std::size_t>(std::upper_bound(cell_offset_.begin(), cell_offset_.end(), c) - cell_offset_.begin()) - 1;
+  const auto& d = dims_[bl];
+  const std::size_t local = c - cell_offset_[bl];
+  return fmt::format("block {} cell ({}, {}, {})", bl + 1, local % static_cast<std::size_t>(d[0]) + 1,
+                     (local / static_cast<std::size_t>(d[0])) % static_cast<std::size_t>(d[1]) + 1,
+                     local / static_cast<std::size_t>(d[0] * d[1]) + 1);
+}
+
 void FvMesh::update_geometry(const mesh::Grid& g) {
   std::size_t at = 0;
   for (const auto& b : g.blocks) {
@@ -211,15 +220,7 @@ void FvMesh::compute_geometry() {
     for (int q = 0; q < 8; ++q) corner[static_cast<std::size_t>(q)] = points[cell_points_[c][static_cast<std::size_t>(q)]];
     for (const auto& x : corner) centre[c] += x / 8.0;
     volume[c] = hexahedron_volume(corner);
-    if (!(volume[c] > 0)) {
-      std::size_t bl = static_cast<std::size_t>(std::upper_bound(cell_offset_.begin(), cell_offset_.end(), c) - cell_offset_.begin()) - 1;
-      const auto& d = dims_[bl];
-      const std::size_t local = c - cell_offset_[bl];
-      throw std::runtime_error(fmt::format("fluid mesh: block {} cell ({}, {}, {}) has volume {:.4g}", bl + 1,
-                                           local % static_cast<std::size_t>(d[0]) + 1,
-                                           (local / static_cast<std::size_t>(d[0])) % static_cast<std::size_t>(d[1]) + 1,
-                                           local / static_cast<std::size_t>(d[0] * d[1]) + 1, volume[c]));
-    }
+    if (!(volume[c] > 0)) throw std::runtime_error(fmt::format("fluid mesh: {} has volume {:.4g}", describe_cell(c), volume[c]));
   }
   auto quad = [&](const std::array<std::size_t, 4>& ids) {
     return std::array<Eigen::Vector3d, 4>{points[ids[0]], points[ids[1]], points[ids[2]], points[ids[3]]};

@@ -72,6 +72,23 @@ class FluidNode(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("no patch named 'farfeld'", r.stdout + r.stderr)
 
+    def test_a_diverging_flow_stops_naming_the_cell(self):
+        # The cavity at 50 times its time step: PISO's Courant number passes courant_stop in
+        # the first step, and the run stops there with the cell, not with garbage later.
+        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+            case = yaml.safe_load(f)
+        case["time"] = {"dt": 1.0, "steps": 5}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        tmp = h.workdir("fluid-diverging")
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertNotEqual(r.returncode, 0)
+        text = r.stdout + r.stderr
+        self.assertRegex(text, r"Courant number [0-9.]+ at step 1 in block 1 cell \(\d+, \d+, 1\) exceeds courant_stop 10")
+        rows = h.read_csv(os.path.join(out, "monitors.csv"))
+        self.assertEqual(len(rows), 1)  # the initial state only: nothing published from the failed step
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

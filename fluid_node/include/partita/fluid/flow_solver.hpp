@@ -66,6 +66,7 @@ struct StepStats {
   double momentum_residual = 0, pressure_residual = 0;  // initial normalized residuals of the last iteration
   double continuity_error = 0;           // sum |div(flux)| / sum |flux| after the step
   double courant = 0;                    // largest cell Courant number
+  std::size_t courant_cell = 0;          // where it is
   int pressure_iterations = 0;           // linear-solver iterations over the step
   bool converged = false;
 };
@@ -127,7 +128,7 @@ class FlowSolver {
   double correct_pressure(double dt, bool relax, int& linear_iterations, bool final = false);
   void compute_hbya();
   double continuity_error() const;
-  double courant(double dt) const;
+  double courant(double dt, std::size_t* where = nullptr) const;
   bool transient() const { return !steady_; }
   bool second_order() const { return settings_.gcl == Gcl::SecondOrderImplicit || settings_.gcl == Gcl::SecondOrderAveraged; }
 

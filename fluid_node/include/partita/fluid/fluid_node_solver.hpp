@@ -41,7 +41,7 @@ class FluidNodeSolver final : public CoupledSolver {
   std::vector<const Patch*> walls_;
   std::string surface_mesh_, volume_mesh_, output_dir_;
   bool announce_surface_ = true;
-  double free_stream_pressure_ = 0.0, courant_limit_ = 0.0, density_ = 1.0;
+  double free_stream_pressure_ = 0.0, courant_limit_ = 0.0, courant_stop_ = 0.0, density_ = 1.0;
   // Coefficients: q = 0.5 rho U^2, area, length, lift and drag directions, moment centre and axis.
   int steady_iterations_ = 0;       // SIMPLE iterations for the initial steady flow (0: uniform start)
   double steady_tolerance_ = 1e-6;

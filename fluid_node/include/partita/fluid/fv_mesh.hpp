@@ -34,6 +34,7 @@ class FvMesh {
   std::size_t faces() const { return owner.size(); }
   std::size_t boundary_faces() const { return boundary_owner.size(); }
   std::size_t cell(int block, int i, int j, int k) const;
+  std::string describe_cell(std::size_t c) const;  // "block 2 cell (3, 4, 1)", 1-based
 
   // Interior faces.
   std::vector<int> owner, neighbour;
