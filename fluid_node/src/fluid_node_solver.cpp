@@ -188,6 +188,22 @@ std::vector<contract::SurfaceMesh> FluidNodeSolver::surface_meshes() const {
   return {m};
 }
 
+FluidNodeSolver::StableTimeStep FluidNodeSolver::stable_time_step() const {
+  // Both numbers are linear in dt: their values at dt = 1 are the inverse time steps.
+  const FlowSolver& f = *flow_;
+  StableTimeStep t;
+  const double c = f.courant_number(1.0), d = f.diffusion_number(1.0);
+  if (!(c > 0))
+    throw ConfigError("the initial flow is at rest, so it sets no Courant number: give time.dt as a number (or a "
+                      "free_stream or initial.velocity)");
+  t.courant_dt = 1.0 / c;
+  t.diffusion_dt = d > 0 ? 1.0 / d : INFINITY;
+  std::size_t where = 0;
+  f.courant_number(1.0, &where);
+  t.courant_cell = f.mesh().describe_cell(where);
+  return t;
+}
+
 std::vector<double> FluidNodeSolver::point_pressure(const Patch& p) const {
   const auto faces = flow_->patch_pressure(p.name);
   const int ni = p.ni + 1;

@@ -3,7 +3,9 @@ wing grid, loads through the interface node to the beam and displacements back
 (cases/wing_navier_stokes_chain.yaml); restart files and implicit-coupling iterations
 (checkpoint/restore of the flow on a moving grid); a bad case named before anything runs."""
 import copy
+import json
 import os
+import subprocess
 import unittest
 
 import numpy as np
@@ -71,6 +73,49 @@ class FluidNode(unittest.TestCase):
         r = h.run(h.write_case(tmp, case), out)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("no patch named 'farfeld'", r.stdout + r.stderr)
+
+    def test_the_time_step_is_chosen_by_the_flows_courant_number(self):
+        # time.dt: {courant: 1.5}: the launcher asks the fluid node for its limits and runs
+        # with the dt that gives Courant number 1.5 at the initial flow - which the fluid
+        # node itself then reports at step 0.
+        tmp = h.workdir("fluid-dt")
+        case = copy.deepcopy(BASE)
+        case["time"] = {"dt": {"courant": 1.5}, "steps": 2}
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertRegex(r.stdout, r"time.dt = [0-9.e-]+ \(Courant number 1.5 at the initial flow of 'fluid', in block")
+        with open(os.path.join(out, "case.yaml")) as f:
+            dt = yaml.safe_load(f)["time"]["dt"]
+        limits = subprocess.run([os.path.join(h.BIN, "fluid_node"), "--case", os.path.join(out, "case.yaml"),
+                                 "--run-id", "x", "--instance", "fluid", "--check", "--stable-time-step"],
+                                capture_output=True, text=True, check=True)
+        courant_dt = json.loads(limits.stdout.strip().splitlines()[-1])["courant_dt"]
+        self.assertAlmostEqual(dt, 1.5 * courant_dt, delta=1e-12 * dt)
+        with open(os.path.join(out, "logs", "fluid.log")) as f:
+            self.assertIn("gives Courant number 1.5 at the initial flow", f.read())
+        # With a diffusion target the smaller of the two steps wins (here the wall cells').
+        case["time"]["dt"] = {"courant": 1.5, "diffusion": 0.5}
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        diffusion_dt = json.loads(limits.stdout.strip().splitlines()[-1])["diffusion_dt"]
+        with open(os.path.join(out, "case.yaml")) as f:
+            self.assertAlmostEqual(yaml.safe_load(f)["time"]["dt"], min(1.5 * courant_dt, 0.5 * diffusion_dt),
+                                   delta=1e-12 * dt)
+        self.assertIn("time.dt", r.stdout)
+        # A flow at rest sets no Courant number: named before anything starts.
+        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+            cavity = yaml.safe_load(f)
+        cavity["time"]["dt"] = {"courant": 1.0}
+        r = h.run(h.write_case(tmp, cavity, "cavity.yaml"), os.path.join(tmp, "cavity"))
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("the initial flow is at rest", r.stdout + r.stderr)
+        cavity["time"]["dt"] = {"courant": 1.0, "cfl": 2}
+        r = h.run(h.write_case(tmp, cavity, "cavity.yaml"), os.path.join(tmp, "cavity"))
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("key 'time.dt'", r.stderr)
 
     def test_a_diverging_flow_stops_naming_the_cell(self):
         # The cavity at 50 times its time step: PISO's Courant number passes courant_stop in

@@ -96,7 +96,7 @@ class FlowSolver {
   // Largest cell diffusion number nu dt sum_f |S|^2/(S.d) / V (METHOD.md §9).
   double diffusion_number(double dt) const;
   // Largest cell Courant number 0.5 dt sum_f |F_f| / J of the current fluxes.
-  double courant_number(double dt) const { return courant(dt); }
+  double courant_number(double dt, std::size_t* where = nullptr) const { return courant(dt, where); }
   // Pressure at the faces of a patch, in face order.
   std::vector<double> patch_pressure(const std::string& patch) const;
 

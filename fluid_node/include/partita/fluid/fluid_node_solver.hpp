@@ -31,6 +31,14 @@ class FluidNodeSolver final : public CoupledSolver {
   std::vector<contract::SurfaceMesh> surface_meshes() const override;
 
   const FlowSolver& flow() const { return *flow_; }
+  // The time steps that give Courant number 1 and diffusion number 1 at the initial flow
+  // (METHOD.md §9: one dt for every node, chosen by the flow solver's stability), and the
+  // cell of the largest Courant number. Throws if the initial flow is at rest.
+  struct StableTimeStep {
+    double courant_dt = 0, diffusion_dt = 0;
+    std::string courant_cell;
+  };
+  StableTimeStep stable_time_step() const;
 
  private:
   // Point values of a wall patch from its face values (mean of the faces around a point).
