@@ -245,6 +245,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   A_.owner = &mesh_.owner;  // (again: a copied solver addresses its own mesh)
   A_.neighbour = &mesh_.neighbour;
   A_.zero();
+  pressure_matrix_current_ = false;
   for (int c = 0; c < 3; ++c) std::fill(source_[c].begin(), source_[c].end(), 0.0);
   std::array<std::vector<Eigen::Vector3d>, 3> grad;
   for (int c = 0; c < 3; ++c) gradient(u_[c], ub_[c], grad[c]);
@@ -391,6 +392,39 @@ void FlowSolver::compute_hbya() {
   }
 }
 
+void FlowSolver::assemble_pressure_matrix(const std::vector<double>& rA, const std::vector<double>& rAf) {
+  // Sum over faces of (V/a_P)_f k (p_N - p_P), k = |S|^2 / (S.d), fixed-pressure faces on the
+  // diagonal; coef and bcoef keep the face coefficients for the flux correction.
+  const std::size_t N = mesh_.cells(), F = mesh_.faces();
+  LduMatrix& L = work_.laplacian;
+  L.owner = &mesh_.owner;
+  L.neighbour = &mesh_.neighbour;
+  L.resize(N, F);
+  auto& coef = work_.coef;
+  auto& bcoef = work_.bcoef;
+  coef.assign(F, 0.0);
+  bcoef.assign(mesh_.boundary_faces(), 0.0);
+  bool any_fixed = false;
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const Eigen::Vector3d& S = mesh_.area[f];
+    const Eigen::Vector3d& d = mesh_.delta[f];
+    coef[f] = rAf[f] * S.squaredNorm() / S.dot(d);
+    L.diag[o] += coef[f];
+    L.diag[n] += coef[f];
+    L.upper[f] = L.lower[f] = -coef[f];
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    if (!fixed_pressure_[f]) continue;
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh_.boundary_area[f];
+    bcoef[f] = rA[P] * S.squaredNorm() / S.dot(mesh_.boundary_centre[f] - mesh_.centre[P]);
+    L.diag[P] += bcoef[f];
+    any_fixed = true;
+  }
+  if (!any_fixed) L.diag[0] *= 2.0;  // closed domain: the pressure level is set at cell 0 (p_0 -> 0)
+}
+
 double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iterations, bool final) {
   const std::size_t N = mesh_.cells(), F = mesh_.faces();
   const double rho = settings_.density;
@@ -496,35 +530,16 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     bphi[f] = fixed_pressure_[f] ? Eigen::Vector3d(hbya_[0][P], hbya_[1][P], hbya_[2][P]).dot(mesh_.boundary_area[f]) : bflux_[f];
   }
   // Pressure equation: sum over faces of (phi* - (V/a_P)_f [k (p_N - p_P) + cross . grad p]) = 0.
-  LduMatrix& L = work_.laplacian;
-  L.owner = &mesh_.owner;
-  L.neighbour = &mesh_.neighbour;
-  L.resize(N, F);
+  // Its matrix depends on the momentum matrix only: PISO's correctors after the first
+  // reuse it, and the multigrid's coarse levels, as they are.
   auto& coef = work_.coef;
   auto& rhs = work_.rhs;
   auto& bcoef = work_.bcoef;
-  coef.assign(F, 0.0);
   rhs.assign(N, 0.0);
-  bcoef.assign(mesh_.boundary_faces(), 0.0);
-  bool any_fixed = false;
-  for (std::size_t f = 0; f < F; ++f) {
-    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
-    const Eigen::Vector3d& S = mesh_.area[f];
-    const Eigen::Vector3d& d = mesh_.delta[f];
-    coef[f] = rAf[f] * S.squaredNorm() / S.dot(d);
-    L.diag[o] += coef[f];
-    L.diag[n] += coef[f];
-    L.upper[f] = L.lower[f] = -coef[f];
-  }
-  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
-    if (!fixed_pressure_[f]) continue;
-    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
-    const Eigen::Vector3d& S = mesh_.boundary_area[f];
-    bcoef[f] = rA[P] * S.squaredNorm() / S.dot(mesh_.boundary_centre[f] - mesh_.centre[P]);
-    L.diag[P] += bcoef[f];
-    any_fixed = true;
-  }
-  if (!any_fixed) L.diag[0] *= 2.0;  // closed domain: the pressure level is set at cell 0 (p_0 -> 0)
+  const bool same_matrix = pressure_matrix_current_;
+  if (!same_matrix) assemble_pressure_matrix(rA, rAf);
+  pressure_matrix_current_ = !relax;  // SIMPLE changes the momentum matrix every outer iteration
+  const LduMatrix& L = work_.laplacian;
   double initial = 0;
   auto& p_new = work_.p_new;
   p_new = p_;
@@ -554,8 +569,9 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     SolverControl control = settings_.pressure_solver;
     if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
     omp_set_num_threads(settings_.threads);
-    const auto r = settings_.pressure_method == PressureSolver::Multigrid ? multigrid_.solve(Lp, p_new, rhs, control, &agglomeration_weights_)
-                                                                          : solve_pcg_dic(Lp, p_new, rhs, control);
+    const auto r = settings_.pressure_method == PressureSolver::Multigrid
+                       ? multigrid_.solve(Lp, p_new, rhs, control, &agglomeration_weights_, same_matrix || pass > 0)
+                       : solve_pcg_dic(Lp, p_new, rhs, control);
     check_finite(r.final_residual, "pressure");
     linear_iterations += r.iterations;
     if (pass == 0) initial = r.initial_residual;

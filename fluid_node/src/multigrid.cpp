@@ -260,10 +260,10 @@ void Multigrid::vcycle(std::size_t l) {
 }
 
 SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
-                             const std::vector<double>* weights) {
+                             const std::vector<double>* weights, bool same_values) {
   if (levels_.empty() || A.diag.size() != cells_ || A.upper.size() != faces_)
     build(A, weights);
-  else
+  else if (!same_values)
     update_values(A);
   const std::size_t N = x.size();
   auto& r = r_;

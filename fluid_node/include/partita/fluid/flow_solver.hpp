@@ -126,6 +126,7 @@ class FlowSolver {
   void refresh_slip_sources();
   // One pressure solution from the current momentum matrix; corrects flux, u and p.
   double correct_pressure(double dt, bool relax, int& linear_iterations, bool final = false);
+  void assemble_pressure_matrix(const std::vector<double>& rA, const std::vector<double>& rAf);
   void compute_hbya();
   double continuity_error() const;
   double courant(double dt, std::size_t* where = nullptr) const;
@@ -168,6 +169,7 @@ class FlowSolver {
   std::array<std::vector<double>, 3> slip_velocity_;
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
   bool have_old2_ = false;
+  bool pressure_matrix_current_ = false;  // work_.laplacian belongs to the current momentum matrix
 };
 
 }  // namespace partita::fluid

@@ -18,8 +18,10 @@ class Multigrid {
   // Give fixed ones (the solver passes the reference grid's |S|^2/(S.d)) so that the
   // hierarchy does not depend on which matrix came first: a restarted run then repeats
   // the original bit for bit.
+  // same_values: A is the matrix of the previous solve (PISO's correctors), so the coarse
+  // levels need no re-summing.
   SolveResult solve(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
-                    const std::vector<double>* weights = nullptr);
+                    const std::vector<double>* weights = nullptr, bool same_values = false);
   int levels() const { return static_cast<int>(levels_.size()); }
 
  private:
