@@ -637,15 +637,15 @@ double FlowSolver::courant(double dt, std::size_t* where) const {
 StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   if (!(dt > 0)) throw std::runtime_error("flow solver: time step must be positive");
   steady_ = false;
-  // Shift the time levels.
+  // Shift the time levels (swaps: the level two back is overwritten anyway).
   have_old2_ = steps_ > 0;
-  u_old2_ = u_old_;
+  std::swap(u_old2_, u_old_);
   u_old_ = u_;
-  J_old2_ = J_old_;
+  std::swap(J_old2_, J_old_);
   J_old_ = J_;
-  flux_old2_ = flux_old_;
+  std::swap(flux_old2_, flux_old_);
   flux_old_ = flux_;
-  area_old2_ = area_old_;
+  std::swap(area_old2_, area_old_);
   area_old_ = mesh_.area;
   if (new_grid) {
     move_grid(dt, *new_grid);

@@ -10,11 +10,14 @@ namespace partita::fluid {
 namespace {
 // Reductions over fixed chunks, summed in chunk order: the same for any number of threads.
 constexpr std::size_t kChunk = 4096;
+// Loops over fewer rows run on one thread: on the coarse levels waking the other threads
+// costs more than the work, and spinning threads take the core from other processes.
+constexpr int kParallelRows = 16384;
 template <typename F>
 double chunked_sum(std::size_t n, F term) {
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<double> part(chunks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     double s = 0;
     for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) s += term(i);
@@ -68,7 +71,7 @@ int Multigrid::blocks_of(int n) { return std::max(1, n / kBlockCells); }
 // y = A x on a level (rows in parallel).
 void Multigrid::multiply(const Level& L, const std::vector<double>& x, std::vector<double>& y) {
   y.resize(static_cast<std::size_t>(L.n));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
   for (int i = 0; i < L.n; ++i) {
     double s = L.diag[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
     for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k)
@@ -79,7 +82,7 @@ void Multigrid::multiply(const Level& L, const std::vector<double>& x, std::vect
 
 void Multigrid::residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) {
   multiply(L, x, r);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
   for (int i = 0; i < L.n; ++i) r[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(i)];
 }
 
@@ -217,7 +220,7 @@ void Multigrid::gauss_seidel(Level& L, bool forward) {
   const int nb = blocks_of(L.n);
   std::vector<double>& before = L.r;
   if (nb > 1) before = L.x;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > 1)
   for (int blk = 0; blk < nb; ++blk) {
     const int lo = static_cast<int>(static_cast<long>(blk) * L.n / nb), hi = static_cast<int>(static_cast<long>(blk + 1) * L.n / nb);
     auto row = [&](int i) {
@@ -254,7 +257,7 @@ void Multigrid::vcycle(std::size_t l) {
   for (int i = 0; i < L.n; ++i) C.b[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])] += L.r[static_cast<std::size_t>(i)];
   vcycle(l + 1);
   const double scale = kCorrectionScale;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
   for (int i = 0; i < L.n; ++i) L.x[static_cast<std::size_t>(i)] += scale * C.x[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])];
   gauss_seidel(L, false);
 }
