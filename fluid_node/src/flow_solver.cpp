@@ -448,6 +448,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   c1.assign(N, 0.0);
   c2.assign(N, 0.0);
   cr.assign(N, 0.0);
+  auto& rest = work_.rest;  // a_P HbyA without the old-level and relaxation sources, per cell
   if (tsi) {
     for (std::size_t c = 0; c < N; ++c) {
       if (transient()) {
@@ -455,6 +456,11 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
         c2[c] = time_coefficient_old_ * rho * J_old2_[c] / dt;
       }
       if (relax) cr[c] = (1 - settings_.relax_velocity) * A_.diag[c];
+    }
+    for (int q = 0; q < 3; ++q) {
+      rest[q].resize(N);
+      for (std::size_t i = 0; i < N; ++i)
+        rest[q][i] = A_.diag[i] * hbya_[q][i] - c1[i] * u_old_[q][i] - c2[i] * u_old2_[q][i] - cr[i] * u_prev_[q][i];
     }
   }
   for (std::size_t f = 0; f < F; ++f) {
@@ -471,15 +477,11 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     }
     // H without the old-level and relaxation sources, per cell, interpolated.
     Eigen::Vector3d h;
-    for (int c = 0; c < 3; ++c) {
-      auto rest = [&](std::size_t i) {
-        return A_.diag[i] * hbya_[c][i] - c1[i] * u_old_[c][i] - c2[i] * u_old2_[c][i] - cr[i] * u_prev_[c][i];
-      };
-      h(c) = w * rest(o) + (1 - w) * rest(n);
-    }
+    for (int c = 0; c < 3; ++c) h(c) = w * rest[c][o] + (1 - w) * rest[c][n];
     // Old fluxes carried to the current face area (moving grids), as the current flux is.
     auto carried = [&](const std::vector<double>& flux, const std::array<std::vector<double>, 3>& u,
                        const Eigen::Vector3d& area) {
+      if (!grid_moved_) return flux[f];  // the same area: nothing to carry
       Eigen::Vector3d uf;
       for (int c = 0; c < 3; ++c) uf(c) = w * u[c][o] + (1 - w) * u[c][n];
       return flux[f] + uf.dot(S - area);
@@ -647,6 +649,10 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   flux_old_ = flux_;
   std::swap(area_old2_, area_old_);
   area_old_ = mesh_.area;
+  // The old levels' face areas differ from the current ones if the grid moved in this step
+  // or the one before (BDF2's second level).
+  grid_moved_ = new_grid != nullptr || moved_last_step_;
+  moved_last_step_ = new_grid != nullptr;
   if (new_grid) {
     move_grid(dt, *new_grid);
   } else {
@@ -778,6 +784,7 @@ void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
   std::vector<Eigen::Vector3d> pts(mesh_.points.size());
   for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = xyz.segment<3>(static_cast<Eigen::Index>(3 * i));
   if (pts != mesh_.points) mesh_.update_geometry(pts);
+  moved_last_step_ = true;  // not in the checkpoint: carry the old fluxes to be safe
   update_boundary_values();
 }
 

@@ -158,6 +158,7 @@ class FlowSolver {
   struct Work {
     std::vector<double> phi, rAUf, c1, c2, cr, rA, rAf, rowsum, bphi, coef, rhs, bcoef, p_new, phi_star, b;
     std::vector<Eigen::Vector3d> gradient;
+    std::array<std::vector<double>, 3> rest;
     LduMatrix laplacian;
   } work_;
   std::array<std::vector<double>, 3> source_;
@@ -169,7 +170,9 @@ class FlowSolver {
   std::array<std::vector<double>, 3> slip_velocity_;
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
   bool have_old2_ = false;
-  bool pressure_matrix_current_ = false;  // work_.laplacian belongs to the current momentum matrix
+  bool pressure_matrix_current_ = false;
+  bool grid_moved_ = false;  // in this step or the last: old fluxes are carried to the new face areas
+  bool moved_last_step_ = false;  // work_.laplacian belongs to the current momentum matrix
 };
 
 }  // namespace partita::fluid
