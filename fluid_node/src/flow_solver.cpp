@@ -659,6 +659,8 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
     std::fill(gflux_.begin(), gflux_.end(), 0.0);
     std::fill(bgflux_.begin(), bgflux_.end(), 0.0);
     std::fill(bgrid_velocity_.begin(), bgrid_velocity_.end(), Eigen::Vector3d::Zero());
+    std::fill(gflux_half_old_.begin(), gflux_half_old_.end(), 0.0);  // a resting step's half-step grid flux
+    std::fill(bgflux_half_old_.begin(), bgflux_half_old_.end(), 0.0);
     points_old2_ = mesh_.points;
   }
   update_boundary_values();

@@ -191,6 +191,9 @@ std::vector<contract::SurfaceMesh> FluidNodeSolver::surface_meshes() const {
 FluidNodeSolver::StableTimeStep FluidNodeSolver::stable_time_step() const {
   // Both numbers are linear in dt: their values at dt = 1 are the inverse time steps.
   const FlowSolver& f = *flow_;
+  if (steady_iterations_ > 0)
+    throw ConfigError("initial.steady_iterations: the flow the run starts from is computed at step 0, so no time step can "
+                      "be chosen from it beforehand: give time.dt as a number");
   StableTimeStep t;
   const double c = f.courant_number(1.0), d = f.diffusion_number(1.0);
   if (!(c > 0))

@@ -132,6 +132,9 @@ FvMesh::FvMesh(const mesh::Grid& g) {
       }
       if (itf.face_b % 2 == 1) lo[axis_b] = dims_[static_cast<std::size_t>(itf.b)][static_cast<std::size_t>(axis_b)] - 1;
       const std::size_t other = cell(itf.b, lo[0], lo[1], lo[2]);
+      // A block one cell across a periodic direction joins a cell to itself: every term of
+      // such a face cancels (a one-cell-thick 2-D case periodic in z), so it is left out.
+      if (other == cl) continue;
       // pts are outward from block a's cell: from the a-cell to the b-cell.
       raw.push_back({static_cast<int>(cl), static_cast<int>(other), pts, periodic, far});
     }

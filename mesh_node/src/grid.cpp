@@ -333,12 +333,13 @@ std::vector<PeriodicPair> find_periodic_pairs(const Grid& g, double tol) {
   // so the translations that pair the most faces go first, then the shortest.
   std::vector<int> sharing(candidates.size(), 0);
   for (std::size_t l = 0; l < candidates.size(); ++l)
-    for (const auto& other : candidates) sharing[l] += (candidates[l].offset - other.offset).norm() <= tol ? 1 : 0;
+    for (const auto& other : candidates)  // either sign: the pairs of one direction come in both face orders
+      sharing[l] += (candidates[l].offset - other.offset).norm() <= tol || (candidates[l].offset + other.offset).norm() <= tol;
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) {
     if (sharing[l] != sharing[r]) return sharing[l] > sharing[r];
-    return candidates[l].offset.norm() < candidates[r].offset.norm() - tol;
+    return candidates[l].offset.norm() < candidates[r].offset.norm();
   });
   std::vector<char> taken(faces.size(), 0);
   std::vector<PeriodicPair> out;

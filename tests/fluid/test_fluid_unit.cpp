@@ -52,9 +52,9 @@ TEST(FvMesh, CellsAreClosedAndInterfacesBecomeInteriorFaces) {
 }
 
 // A skewed box periodic in x and y, one cell thick in z, split into blocks.
-mesh::Grid periodic_box(std::array<int, 3> blocks, double skew) {
+mesh::Grid periodic_box(std::array<int, 3> blocks, double skew, int y_points = 7) {
   mesh::BoxSpec box;
-  box.points = {9, 7, 2};
+  box.points = {9, y_points, 2};
   box.lengths = {2.0, 1.5, 0.1};
   box.skew_degrees = skew;
   box.blocks = blocks;
@@ -98,6 +98,42 @@ TEST(FvMesh, PeriodicFacesJoinCellsOnePeriodApart) {
   }
   for (std::size_t f = 0; f < m.boundary_faces(); ++f) sum[static_cast<std::size_t>(m.boundary_owner[f])] += m.boundary_area[f];
   for (const auto& s : sum) EXPECT_LT(s.norm(), 1e-15);
+}
+
+TEST(FvMesh, PeriodicPairsDoNotDependOnTheBlockOrder) {
+  // Two columns by six rows of blocks, periodic in x and y, the blocks of every other row
+  // listed right to left: each row's i-faces still pair with each other (by +-2 in x), not
+  // with the next row's (the translations that also match, sliding a row along).
+  mesh::Grid g = periodic_box({2, 6, 1}, 0, 13);
+  std::vector<int> order = {0, 1, 3, 2, 4, 5, 7, 6, 8, 9, 11, 10};  // new position -> old block
+  std::vector<int> moved_to(order.size());
+  for (std::size_t q = 0; q < order.size(); ++q) moved_to[static_cast<std::size_t>(order[q])] = static_cast<int>(q);
+  mesh::Grid h;
+  for (const int b : order) h.blocks.push_back(g.blocks[static_cast<std::size_t>(b)]);
+  h.interfaces = g.interfaces;
+  for (auto& i : h.interfaces) {
+    i.a = moved_to[static_cast<std::size_t>(i.a)];
+    i.b = moved_to[static_cast<std::size_t>(i.b)];
+  }
+  const auto pairs = mesh::find_periodic_pairs(h, mesh::default_tolerance(h));
+  ASSERT_EQ(pairs.size(), 8u);  // 6 rows in x, 2 columns in y
+  for (const auto& p : pairs) {
+    const bool i_faces = p.faces.face_a / 2 == 0;
+    const Eigen::Vector3d expected = i_faces ? Eigen::Vector3d(2, 0, 0) : Eigen::Vector3d(0, 1.5, 0);
+    EXPECT_LT((p.offset.cwiseAbs() - expected).norm(), 1e-14) << p.faces.a << " " << p.faces.b;
+  }
+  EXPECT_EQ(FvMesh(h).faces(), FvMesh(g).faces());
+}
+
+TEST(FvMesh, APeriodicDirectionOneCellAcrossAddsNoFaces) {
+  // A one-cell-thick 2-D case periodic in z: the k faces would join each cell to itself;
+  // their terms cancel, so they are left out (owner < neighbour holds for every face).
+  auto g = periodic_box({1, 1, 1}, 0);
+  g.blocks[0].faces[4] = g.blocks[0].faces[5] = {Boundary::Periodic, ""};
+  const FvMesh m(g);
+  EXPECT_EQ(m.boundary_faces(), 0u);
+  EXPECT_EQ(m.faces(), 2u * 8u * 6u);
+  for (std::size_t f = 0; f < m.faces(); ++f) EXPECT_LT(m.owner[f], m.neighbour[f]);
 }
 
 TEST(FvMesh, APeriodicFaceWithoutAPartnerIsRejectedByName) {

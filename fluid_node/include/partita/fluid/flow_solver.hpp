@@ -170,9 +170,10 @@ class FlowSolver {
   std::array<std::vector<double>, 3> slip_velocity_;
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
   bool have_old2_ = false;
-  bool pressure_matrix_current_ = false;
-  bool grid_moved_ = false;  // in this step or the last: old fluxes are carried to the new face areas
-  bool moved_last_step_ = false;  // work_.laplacian belongs to the current momentum matrix
+  bool pressure_matrix_current_ = false;  // work_.laplacian belongs to the current momentum matrix
+  // The grid moved in this step or the last: old fluxes are carried to the new face areas.
+  bool grid_moved_ = false;
+  bool moved_last_step_ = false;
 };
 
 }  // namespace partita::fluid
