@@ -73,8 +73,8 @@ class Agard(unittest.TestCase):
 
     def test_lift_and_deflection_are_proportional_to_the_angle_of_attack(self):
         # The linear range: 0.5, 1 and 2 degrees, 40 steps (8 ms) after the impulsive start.
-        # Measured: C_L / alpha 0.04459, 0.04521, 0.04552 per degree (the slope grows by 1.4 %
-        # and 0.7 %), tip deflection / alpha within 0.5 % (and C_L at 0 degrees, measured once,
+        # Measured: C_L / alpha 0.04467, 0.04520, 0.04554 per degree (the slope grows by 1.2 %
+        # and 0.8 %), tip deflection / alpha within 0.5 % (and C_L at 0 degrees, measured once,
         # below 3e-5: the numerical asymmetry of the grid and solvers is no offset).
         # At 3 and 5 degrees the thin section's leading edge separates: docs/agard.md.
         results = {}
