@@ -262,16 +262,21 @@ TEST(GeometricConservation, UniformFlowStaysUniformOnAnArbitrarilyMovingGrid) {
 }
 
 
-TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
+// An 8 x 8 lid-driven cavity, one cell thick: the checkpoint tests' grid.
+mesh::Grid small_cavity() {
   mesh::BoxSpec box;
   box.points = {9, 9, 2};
   box.lengths = {1.0, 1.0, 0.125};
   box.faces = {{{Boundary::Wall, "left"}, {Boundary::Wall, "right"}, {Boundary::Wall, "bottom"}, {Boundary::Lid, "lid"},
                 {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  return mesh::box_grid(box);
+}
+
+TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
   FlowSettings s;
   s.algorithm = Algorithm::Piso;
   s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
-  FlowSolver f(mesh::box_grid(box), s);
+  FlowSolver f(small_cavity(), s);
   for (int n = 0; n < 3; ++n) f.step(0.05);
   const auto saved = f.save_state();
   f.step(0.05);
@@ -288,12 +293,7 @@ TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
 TEST(FlowCheckpoint, RestoreRepeatsTheStepOnAMovingGridWithEveryGclScheme) {
   // BDF2 and the second-order GCL schemes reach back a step further (the previous face
   // areas and grid, the half-step grid fluxes): the checkpoint must hold those too.
-  mesh::BoxSpec box;
-  box.points = {9, 9, 2};
-  box.lengths = {1.0, 1.0, 0.125};
-  box.faces = {{{Boundary::Wall, "left"}, {Boundary::Wall, "right"}, {Boundary::Wall, "bottom"}, {Boundary::Lid, "lid"},
-                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
-  const mesh::Grid reference = mesh::box_grid(box);
+  const mesh::Grid reference = small_cavity();
   auto grid_at = [&](int n) {  // interior points swaying differently every step
     mesh::Grid g = reference;
     for (auto& p : g.blocks[0].points) {
