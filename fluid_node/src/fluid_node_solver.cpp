@@ -195,14 +195,13 @@ FluidNodeSolver::StableTimeStep FluidNodeSolver::stable_time_step() const {
     throw ConfigError("initial.steady_iterations: the flow the run starts from is computed at step 0, so no time step can "
                       "be chosen from it beforehand: give time.dt as a number");
   StableTimeStep t;
-  const double c = f.courant_number(1.0), d = f.diffusion_number(1.0);
+  std::size_t where = 0;
+  const double c = f.courant_number(1.0, &where), d = f.diffusion_number(1.0);
   if (!(c > 0))
     throw ConfigError("the initial flow is at rest, so it sets no Courant number: give time.dt as a number (or a "
                       "free_stream or initial.velocity)");
   t.courant_dt = 1.0 / c;
   t.diffusion_dt = d > 0 ? 1.0 / d : INFINITY;
-  std::size_t where = 0;
-  f.courant_number(1.0, &where);
   t.courant_cell = f.mesh().describe_cell(where);
   return t;
 }
