@@ -154,9 +154,11 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
       wall_series_ = std::make_unique<mesh::PvdSeries>(output_dir_ + "/wall.pvd");
     }
   }
-  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {} with {} correctors", instance, flow_->mesh().cells(),
-               flow_->mesh().faces(), walls_.size(), settings.algorithm == Algorithm::Piso ? "PISO" : "SIMPLE",
-               settings.piso_correctors);
+  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}", instance, flow_->mesh().cells(), flow_->mesh().faces(),
+               walls_.size(),
+               settings.algorithm == Algorithm::Piso
+                   ? fmt::format("PISO with {} correctors", settings.piso_correctors)
+                   : fmt::format("SIMPLE with up to {} outer iterations a step", settings.outer_iterations));
 }
 
 std::vector<Stage> FluidNodeSolver::stages() const {

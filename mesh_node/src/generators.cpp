@@ -376,9 +376,13 @@ Grid grid_from_case(const CaseNode& n) {
     WingSpec s;
     // Grid levels for the AGARD 445.6 runs (docs/agard.md): coarse for CI and the README's
     // default run, medium and fine about the seed's grids I (330 000 points, 120 x 40 on the
-    // wing) and II (800 000 points, 200 x 60). Keys given beside `level` override it.
-    const std::string level = n.get_choice("level", {"default", "coarse", "medium", "fine"}, "default");
-    if (level == "coarse") {
+    // wing) and II (800 000 points, 200 x 60), xcoarse (coarse halved) the fourth level of
+    // the grid study. Keys given beside `level` override it.
+    const std::string level = n.get_choice("level", {"default", "xcoarse", "coarse", "medium", "fine"}, "default");
+    if (level == "xcoarse") {
+      s.chord_points = 16, s.near_points = 8, s.far_points = 5, s.span_points = 11, s.beyond_points = 4;
+      s.first_spacing = 0.004;
+    } else if (level == "coarse") {
       s.chord_points = 31, s.near_points = 15, s.far_points = 9, s.span_points = 21, s.beyond_points = 7;
     } else if (level == "medium") {
       s.chord_points = 61, s.near_points = 33, s.far_points = 17, s.span_points = 41, s.beyond_points = 13;

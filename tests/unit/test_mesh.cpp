@@ -7,6 +7,9 @@
 #include <fstream>
 #include <iterator>
 
+#include <yaml-cpp/yaml.h>
+
+#include "partita/coupling/case_file.hpp"
 #include "partita/mesh/generators.hpp"
 #include "partita/mesh/grid.hpp"
 #include "partita/mesh/vtk.hpp"
@@ -113,6 +116,23 @@ TEST(Grid, PointMatchedInterfacesAreFound) {
   EXPECT_EQ(found[0].face_b, 0);
 }
 
+
+// The wing generator's named levels (docs/agard.md's grid table): the cell counts of the
+// grid study, and keys given beside a level override it.
+TEST(Grid, WingLevelsHaveTheDocumentedCellCounts) {
+  auto cells = [](const std::string& yaml) {
+    const Grid g = grid_from_case(CaseNode("levels.yaml", "grid", YAML::Load(yaml)));
+    std::size_t n = 0;
+    for (const auto& b : g.blocks) n += static_cast<std::size_t>((b.ni - 1) * (b.nj - 1) * (b.nk - 1));
+    return n;
+  };
+  EXPECT_EQ(cells("{generator: wing, level: xcoarse}"), 4290u);
+  EXPECT_EQ(cells("{generator: wing, level: coarse}"), 34320u);
+  EXPECT_EQ(cells("{generator: wing, level: xcoarse}"),
+            cells("{generator: wing, chord_points: 16, near_points: 8, far_points: 5, span_points: 11, beyond_points: 4}"));
+  EXPECT_EQ(cells("{generator: wing, level: coarse, span_points: 11}"),
+            cells("{generator: wing, chord_points: 31, near_points: 15, far_points: 9, span_points: 11, beyond_points: 7}"));
+}
 
 TEST(Grid, ConnectivityFileRoundTripAndErrors) {
   WingSpec spec;
