@@ -32,6 +32,7 @@ Eigen::Vector3d face_velocity(const std::array<Eigen::Vector3d, 4>& before, cons
 FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(grid), settings_(std::move(settings)) {
   if (!(settings_.density > 0 && settings_.viscosity > 0)) throw std::runtime_error("flow solver: density and viscosity must be positive");
   if (settings_.threads < 1) throw std::runtime_error("flow solver: threads must be at least 1");
+  omp_set_num_threads(settings_.threads);
   const std::size_t N = mesh_.cells(), F = mesh_.faces(), B = mesh_.boundary_faces();
   for (int c = 0; c < 3; ++c) {
     u_[c].assign(N, 0.0);
@@ -154,16 +155,21 @@ void FlowSolver::update_boundary_values() {
 
 void FlowSolver::gradient(const std::vector<double>& phi, const std::vector<double>& boundary,
                           std::vector<Eigen::Vector3d>& g) const {
-  g.assign(mesh_.cells(), Eigen::Vector3d::Zero());
-  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
-    const double pf = mesh_.weight[f] * phi[o] + (1 - mesh_.weight[f]) * phi[n];
-    g[o] += pf * mesh_.area[f];
-    g[n] -= pf * mesh_.area[f];
+  // Gauss: sum over the cell's faces of the interpolated value times the outward area.
+  const std::size_t N = mesh_.cells();
+  g.resize(N);
+  auto face_value = [&](std::size_t f) {
+    return mesh_.weight[f] * phi[static_cast<std::size_t>(mesh_.owner[f])] +
+           (1 - mesh_.weight[f]) * phi[static_cast<std::size_t>(mesh_.neighbour[f])];
+  };
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+  for (std::size_t c = 0; c < N; ++c) {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    mesh_.cell_faces.for_faces(
+        c, [&](std::size_t f) { s -= face_value(f) * mesh_.area[f]; }, [&](std::size_t f) { s += face_value(f) * mesh_.area[f]; });
+    mesh_.cell_faces.for_boundary_faces(c, [&](std::size_t f) { s += boundary[f] * mesh_.boundary_area[f]; });
+    g[c] = s / mesh_.volume[c];
   }
-  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
-    g[static_cast<std::size_t>(mesh_.boundary_owner[f])] += boundary[f] * mesh_.boundary_area[f];
-  for (std::size_t c = 0; c < mesh_.cells(); ++c) g[c] /= mesh_.volume[c];
 }
 
 void FlowSolver::move_grid(double dt, const mesh::Grid& grid) {
@@ -244,6 +250,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   const std::size_t N = mesh_.cells();
   A_.owner = &mesh_.owner;  // (again: a copied solver addresses its own mesh)
   A_.neighbour = &mesh_.neighbour;
+  A_.cell_faces = &mesh_.cell_faces;
   A_.zero();
   pressure_matrix_current_ = false;
   for (int c = 0; c < 3; ++c) std::fill(source_[c].begin(), source_[c].end(), 0.0);
@@ -369,8 +376,9 @@ double FlowSolver::solve_momentum() {
   double residual = 0;
   for (int c = 0; c < 3; ++c) {
     auto& b = work_.b;
-    b = source_[c];
-    for (std::size_t i = 0; i < b.size(); ++i) b[i] -= mesh_.volume[i] * gp[i](c);
+    b.resize(source_[c].size());
+#pragma omp parallel for schedule(static) if (b.size() >= kParallelCells)
+    for (std::size_t i = 0; i < b.size(); ++i) b[i] = source_[c][i] - mesh_.volume[i] * gp[i](c);
     const auto r = solve_bicgstab_dilu(A_, u_[c], b, settings_.momentum_solver);
     check_finite(r.final_residual, "momentum");
     residual = std::max(residual, r.initial_residual);
@@ -380,15 +388,19 @@ double FlowSolver::solve_momentum() {
 
 void FlowSolver::compute_hbya() {
   // HbyA = (b - sum_nb a_nb u_nb) / a_P, the velocity without the pressure gradient.
-  for (int c = 0; c < 3; ++c) {
-    auto& h = hbya_[c];
-    h = source_[c];
-    for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-      const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
-      h[o] -= A_.upper[f] * u_[c][n];
-      h[n] -= A_.lower[f] * u_[c][o];
+  const std::size_t N = mesh_.cells();
+  for (int q = 0; q < 3; ++q) {
+    auto& h = hbya_[q];
+    const auto& u = u_[q];
+    h.resize(N);
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+    for (std::size_t c = 0; c < N; ++c) {
+      double s = source_[q][c];
+      mesh_.cell_faces.for_faces(
+          c, [&](std::size_t f) { s -= A_.lower[f] * u[static_cast<std::size_t>(mesh_.owner[f])]; },
+          [&](std::size_t f) { s -= A_.upper[f] * u[static_cast<std::size_t>(mesh_.neighbour[f])]; });
+      h[c] = s / A_.diag[c];
     }
-    for (std::size_t i = 0; i < h.size(); ++i) h[i] /= A_.diag[i];
   }
 }
 
@@ -399,19 +411,17 @@ void FlowSolver::assemble_pressure_matrix(const std::vector<double>& rA, const s
   LduMatrix& L = work_.laplacian;
   L.owner = &mesh_.owner;
   L.neighbour = &mesh_.neighbour;
+  L.cell_faces = &mesh_.cell_faces;
   L.resize(N, F);
   auto& coef = work_.coef;
   auto& bcoef = work_.bcoef;
   coef.assign(F, 0.0);
   bcoef.assign(mesh_.boundary_faces(), 0.0);
   bool any_fixed = false;
+#pragma omp parallel for schedule(static) if (F >= kParallelCells)
   for (std::size_t f = 0; f < F; ++f) {
-    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const Eigen::Vector3d& S = mesh_.area[f];
-    const Eigen::Vector3d& d = mesh_.delta[f];
-    coef[f] = rAf[f] * S.squaredNorm() / S.dot(d);
-    L.diag[o] += coef[f];
-    L.diag[n] += coef[f];
+    coef[f] = rAf[f] * S.squaredNorm() / S.dot(mesh_.delta[f]);
     L.upper[f] = L.lower[f] = -coef[f];
   }
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
@@ -419,8 +429,14 @@ void FlowSolver::assemble_pressure_matrix(const std::vector<double>& rA, const s
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     const Eigen::Vector3d& S = mesh_.boundary_area[f];
     bcoef[f] = rA[P] * S.squaredNorm() / S.dot(mesh_.boundary_centre[f] - mesh_.centre[P]);
-    L.diag[P] += bcoef[f];
     any_fixed = true;
+  }
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+  for (std::size_t c = 0; c < N; ++c) {
+    double s = L.diag[c];
+    mesh_.cell_faces.for_faces(c, [&](std::size_t f) { s += coef[f]; }, [&](std::size_t f) { s += coef[f]; });
+    mesh_.cell_faces.for_boundary_faces(c, [&](std::size_t f) { if (fixed_pressure_[f]) s += bcoef[f]; });
+    L.diag[c] = s;
   }
   if (!any_fixed) L.diag[0] *= 2.0;  // closed domain: the pressure level is set at cell 0 (p_0 -> 0)
 }
@@ -450,6 +466,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   cr.assign(N, 0.0);
   auto& rest = work_.rest;  // a_P HbyA without the old-level and relaxation sources, per cell
   if (tsi) {
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
       if (transient()) {
         c1[c] = time_coefficient_ * rho * J_old_[c] / dt;
@@ -459,10 +476,12 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     }
     for (int q = 0; q < 3; ++q) {
       rest[q].resize(N);
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
       for (std::size_t i = 0; i < N; ++i)
         rest[q][i] = A_.diag[i] * hbya_[q][i] - c1[i] * u_old_[q][i] - c2[i] * u_old2_[q][i] - cr[i] * u_prev_[q][i];
     }
   }
+#pragma omp parallel for schedule(static) if (F >= kParallelCells)
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const double w = mesh_.weight[f];
@@ -549,28 +568,29 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     auto& gp = work_.gradient;
     gradient(p_new, pb_, gp);
     auto& phi_star = work_.phi_star;
-    phi_star = phi;
+    phi_star.resize(F);
+#pragma omp parallel for schedule(static) if (F >= kParallelCells)
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const Eigen::Vector3d& S = mesh_.area[f];
       const Eigen::Vector3d& d = mesh_.delta[f];
       const Eigen::Vector3d cross = S - S.squaredNorm() / S.dot(d) * d;
-      phi_star[f] -= rAf[f] * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
+      phi_star[f] = phi[f] - rAf[f] * cross.dot(mesh_.weight[f] * gp[o] + (1 - mesh_.weight[f]) * gp[n]);
     }
-    std::fill(rhs.begin(), rhs.end(), 0.0);
-    for (std::size_t f = 0; f < F; ++f) {
-      rhs[static_cast<std::size_t>(mesh_.owner[f])] -= phi_star[f];
-      rhs[static_cast<std::size_t>(mesh_.neighbour[f])] += phi_star[f];
-    }
-    for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
-      const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
-      rhs[P] -= bphi[f];
-      if (fixed_pressure_[f]) rhs[P] += bcoef[f] * pb_[f];
+    // Net outflow of each cell, gathered over its faces.
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+    for (std::size_t c = 0; c < N; ++c) {
+      double s = 0.0;
+      mesh_.cell_faces.for_faces(c, [&](std::size_t f) { s += phi_star[f]; }, [&](std::size_t f) { s -= phi_star[f]; });
+      mesh_.cell_faces.for_boundary_faces(c, [&](std::size_t f) {
+        s -= bphi[f];
+        if (fixed_pressure_[f]) s += bcoef[f] * pb_[f];
+      });
+      rhs[c] = s;
     }
     const LduMatrix& Lp = L;
     SolverControl control = settings_.pressure_solver;
     if (final) control.relative = 0.0;  // the last corrector of a step: to the absolute tolerance
-    omp_set_num_threads(settings_.threads);
     const auto r = settings_.pressure_method == PressureSolver::Multigrid
                        ? multigrid_.solve(Lp, p_new, rhs, control, &agglomeration_weights_, same_matrix || pass > 0)
                        : solve_pcg_dic(Lp, p_new, rhs, control);
@@ -578,6 +598,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     linear_iterations += r.iterations;
     if (pass == 0) initial = r.initial_residual;
     if (pass == settings_.non_orthogonal_correctors) {
+#pragma omp parallel for schedule(static) if (F >= kParallelCells)
       for (std::size_t f = 0; f < F; ++f)
         flux_[f] = phi_star[f] - coef[f] * (p_new[static_cast<std::size_t>(mesh_.neighbour[f])] - p_new[static_cast<std::size_t>(mesh_.owner[f])]);
       for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
@@ -585,6 +606,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     }
   }
   if (relax)
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) p_[c] += settings_.relax_pressure * (p_new[c] - p_[c]);
   else
     p_ = p_new;
@@ -593,6 +615,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   auto& gp = work_.gradient;
   gradient(p_, pb_, gp);
   for (int c = 0; c < 3; ++c)
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t i = 0; i < N; ++i) u_[c][i] = hbya_[c][i] - rA[i] * gp[i](c);
   update_boundary_values();
   return initial;
@@ -638,6 +661,7 @@ double FlowSolver::courant(double dt, std::size_t* where) const {
 
 StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   if (!(dt > 0)) throw std::runtime_error("flow solver: time step must be positive");
+  omp_set_num_threads(settings_.threads);  // this solver's; another in the process may differ
   steady_ = false;
   // Shift the time levels (swaps: the level two back is overwritten anyway).
   have_old2_ = steps_ > 0;
@@ -696,6 +720,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
 }
 
 StepStats FlowSolver::solve_steady(int max_iterations, double tolerance) {
+  omp_set_num_threads(settings_.threads);
   steady_ = true;
   StepStats s;
   for (s.iterations = 1; s.iterations <= max_iterations; ++s.iterations) {

@@ -21,6 +21,18 @@ void LduMatrix::multiply(const std::vector<double>& x, std::vector<double>& y) c
   const auto& o = *owner;
   const auto& n = *neighbour;
   y.resize(diag.size());
+  if (cell_faces) {
+    const std::size_t N = diag.size();
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+    for (std::size_t c = 0; c < N; ++c) {
+      double s = diag[c] * x[c];
+      cell_faces->for_faces(
+          c, [&](std::size_t f) { s += lower[f] * x[static_cast<std::size_t>(o[f])]; },
+          [&](std::size_t f) { s += upper[f] * x[static_cast<std::size_t>(n[f])]; });
+      y[c] = s;
+    }
+    return;
+  }
   for (std::size_t c = 0; c < diag.size(); ++c) y[c] = diag[c] * x[c];
   for (std::size_t f = 0; f < upper.size(); ++f) {
     y[static_cast<std::size_t>(o[f])] += upper[f] * x[static_cast<std::size_t>(n[f])];

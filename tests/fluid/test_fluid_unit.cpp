@@ -215,6 +215,92 @@ TEST(LinearSolvers, MultigridResultDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(results[0], results[1]);
 }
 
+TEST(FvMesh, CellGathersSumExactlyAsTheFaceLoop) {
+  // The cell-parallel loops gather each cell's faces in ascending order (neighboured, then
+  // owned); that is the order a loop over faces scatters them in, so the sums agree bit for
+  // bit - here the matrix product, with and without the cell-face lists, on a multi-block
+  // grid whose interfaces make faces of a cell non-contiguous.
+  mesh::BoxSpec box;
+  box.points = {13, 9, 7};
+  box.blocks = {2, 2, 1};
+  box.skew_degrees = 20.0;
+  for (auto& f : box.faces) f = {Boundary::Wall, ""};
+  const FvMesh m(mesh::box_grid(box));
+  const CellFaces& cf = m.cell_faces;
+  std::vector<int> seen(m.faces(), 0);
+  for (std::size_t c = 0; c < m.cells(); ++c) {
+    long last = -1;
+    cf.for_faces(
+        c, [&](std::size_t f) { EXPECT_EQ(m.neighbour[f], static_cast<int>(c)); EXPECT_GT(static_cast<long>(f), last); last = static_cast<long>(f); ++seen[f]; },
+        [&](std::size_t f) { EXPECT_EQ(m.owner[f], static_cast<int>(c)); EXPECT_GT(static_cast<long>(f), last); last = static_cast<long>(f); ++seen[f]; });
+    cf.for_boundary_faces(c, [&](std::size_t f) { EXPECT_EQ(m.boundary_owner[f], static_cast<int>(c)); });
+  }
+  for (const int n : seen) ASSERT_EQ(n, 2);  // every interior face from both sides
+  LduMatrix A;
+  A.owner = &m.owner;
+  A.neighbour = &m.neighbour;
+  A.resize(m.cells(), m.faces());
+  std::vector<double> x(m.cells());
+  for (std::size_t c = 0; c < m.cells(); ++c) x[c] = std::sin(1.7 * static_cast<double>(c)) + 0.1;
+  for (std::size_t f = 0; f < m.faces(); ++f) {
+    A.upper[f] = -m.area[f].norm() * (1.0 + 0.01 * static_cast<double>(f % 7));
+    A.lower[f] = -m.area[f].norm() / 3.0;
+  }
+  for (std::size_t c = 0; c < m.cells(); ++c) A.diag[c] = 1.0 / 3.0 + m.volume[c];
+  std::vector<double> scattered, gathered;
+  A.multiply(x, scattered);
+  A.cell_faces = &cf;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    A.multiply(x, gathered);
+    EXPECT_EQ(gathered, scattered);
+  }
+  omp_set_num_threads(1);
+}
+
+TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
+  // A cavity on a skewed two-block grid above the parallel threshold (19 200 cells), moved
+  // every step: PISO and SIMPLE give the same fields bit for bit on 1 and 2 threads.
+  mesh::BoxSpec box;
+  box.points = {33, 31, 21};
+  box.blocks = {2, 1, 1};
+  box.skew_degrees = 15.0;
+  for (auto& f : box.faces) f = {Boundary::Wall, ""};
+  box.faces[3] = {Boundary::Lid, "lid"};
+  const mesh::Grid reference = mesh::box_grid(box);
+  auto grid_at = [&](int n) {
+    mesh::Grid g = reference;
+    for (auto& b : g.blocks)
+      for (auto& p : b.points) p.x() += 0.002 * std::sin(M_PI * p.x()) * std::sin(M_PI * p.y()) * std::sin(M_PI * p.z()) * n;
+    return g;
+  };
+  for (auto algorithm : {Algorithm::Piso, Algorithm::Simple}) {
+    std::vector<std::vector<double>> pressures;
+    std::vector<Eigen::Vector3d> velocity;
+    for (int threads : {1, 2}) {
+      FlowSettings s;
+      s.algorithm = algorithm;
+      s.outer_iterations = 3;
+      s.threads = threads;
+      s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+      FlowSolver f(reference, s);
+      ASSERT_GE(f.mesh().cells(), kParallelCells);
+      for (int n = 1; n <= 2; ++n) {
+        const mesh::Grid g = grid_at(n);
+        f.step(0.02, &g);
+      }
+      pressures.push_back(f.pressure());
+      if (threads == 1) {
+        for (std::size_t c = 0; c < f.mesh().cells(); ++c) velocity.push_back(f.velocity(c));
+      } else {
+        for (std::size_t c = 0; c < f.mesh().cells(); ++c) ASSERT_EQ(f.velocity(c), velocity[c]) << c;
+      }
+    }
+    EXPECT_EQ(pressures[0], pressures[1]) << static_cast<int>(algorithm);
+  }
+  omp_set_num_threads(1);
+}
+
 // A grid whose interior points move arbitrarily every step (boundary fixed).
 mesh::Grid moved(const mesh::Grid& ref, int step) {
   mesh::Grid g = ref;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "partita/fluid/ldu.hpp"
 #include "partita/mesh/grid.hpp"
 
 namespace partita::fluid {
@@ -49,6 +50,7 @@ class FvMesh {
   std::vector<Eigen::Vector3d> boundary_area, boundary_centre;
   std::vector<std::array<std::size_t, 4>> boundary_points;
   std::vector<Patch> patches;
+  CellFaces cell_faces;  // the faces of every cell, for cell-parallel gathers
   // Cells.
   std::vector<Eigen::Vector3d> centre;
   std::vector<double> volume;  // geometric volume of the current grid
@@ -57,6 +59,7 @@ class FvMesh {
 
  private:
   void compute_geometry();
+  void build_cell_faces(std::size_t cells);
   std::vector<std::size_t> cell_offset_, point_offset_;
   std::vector<std::array<int, 3>> dims_;  // cells per axis and block
   std::vector<std::array<std::size_t, 8>> cell_points_;

@@ -8,9 +8,31 @@
 
 namespace partita::fluid {
 
+// Faces by cell, for loops over cells that gather what a loop over faces scatters. With
+// faces sorted by owner, a cell's faces in ascending order are those it neighbours (all of
+// lower owners), then the ones it owns (contiguous); a gather in that order adds the same
+// terms in the same order as the face loop, so cell-parallel loops give its sums bit for bit.
+struct CellFaces {
+  std::vector<int> owned_start;                  // cells + 1: c owns faces [owned_start[c], owned_start[c + 1])
+  std::vector<int> neighboured_start, neighboured;  // faces whose neighbour is c, ascending
+  std::vector<int> boundary_start, boundary;        // boundary faces of c, ascending
+  template <typename Neighboured, typename Owned>
+  void for_faces(std::size_t c, Neighboured in, Owned out) const {
+    for (int k = neighboured_start[c]; k < neighboured_start[c + 1]; ++k) in(static_cast<std::size_t>(neighboured[static_cast<std::size_t>(k)]));
+    for (int f = owned_start[c]; f < owned_start[c + 1]; ++f) out(static_cast<std::size_t>(f));
+  }
+  template <typename Boundary>
+  void for_boundary_faces(std::size_t c, Boundary fn) const {
+    for (int k = boundary_start[c]; k < boundary_start[c + 1]; ++k) fn(static_cast<std::size_t>(boundary[static_cast<std::size_t>(k)]));
+  }
+};
+// Loops over fewer cells run on one thread (waking threads costs more than the work).
+constexpr std::size_t kParallelCells = 16384;
+
 struct LduMatrix {
   const std::vector<int>* owner = nullptr;      // face -> row of upper / column of lower
   const std::vector<int>* neighbour = nullptr;
+  const CellFaces* cell_faces = nullptr;        // if given, multiply runs cell-parallel
   std::vector<double> diag, upper, lower;       // A[o][n] = upper[f], A[n][o] = lower[f]
   void resize(std::size_t cells, std::size_t faces);
   void zero();
