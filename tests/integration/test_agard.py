@@ -17,6 +17,7 @@ import yaml
 import harness as h
 
 CASE = os.path.join(h.ROOT, "cases", "agard445", "aoa1.yaml")
+EQUILIBRIUM = os.path.join(h.ROOT, "cases", "agard445", "aoa1_equilibrium.yaml")
 REFERENCE = os.path.join(h.ROOT, "tests", "reference", "agard445_coarse_aoa1_short.csv")
 STEPS = 40
 COLUMNS = ["fluid.cl", "fluid.cd", "fluid.lift", "structure.tip_deflection", "structure.tip_twist"]
@@ -88,6 +89,33 @@ class Agard(unittest.TestCase):
             # small motion) scale with the angle.
             self.assertAlmostEqual(cl / cl1, angle, delta=0.02 * angle, msg=f"C_L at {angle} deg")
             self.assertAlmostEqual(tip / tip1, angle, delta=0.01 * angle, msg=f"tip deflection at {angle} deg")
+
+    def test_equilibrium_case_settles_on_a_state_independent_of_the_time_step(self):
+        # The grid study's case (docs/agard.md "Grid convergence") on the xcoarse grid: large
+        # SIMPLE steps must end in static aeroelastic equilibrium, settled, and - the
+        # time-step-independent interpolation's point - on the same state for dt 0.02 and
+        # 0.04 s. Measured: tip deflection 0.236046 / 0.236077 mm (1.3e-4 apart, the slow
+        # tail of the start), residual of the means 1.4e-6 / 1.7e-6.
+        with open(EQUILIBRIUM) as f:
+            case = yaml.safe_load(f)
+        case["base"] = CASE
+        case["postprocess"] = []
+        case["nodes"]["mesh"] = {"grid": {"level": "xcoarse"}}  # both: the base's shared &grid is not shared here
+        case["nodes"]["fluid"]["grid"] = {"level": "xcoarse"}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        ends = {}
+        for dt, steps in ((0.02, 100), (0.04, 50)):
+            case["time"] = {"dt": dt, "steps": steps}
+            _, rows = run(case, f"equilibrium-{dt:g}")
+            tip = h.column(rows, "structure.tip_deflection")
+            time = h.column(rows, "time")
+            late = tip[time >= time[-1] - 0.5 - 1e-9]
+            self.assertLess((late.max() - late.min()) / tip[-1], 2e-4, f"dt {dt}: not settled")
+            self.assertLess(h.column(rows, "structure.static_residual_mean")[-1], 1e-4, f"dt {dt}")
+            ends[dt] = (tip[-1], h.column(rows, "fluid.cl")[-1])
+        self.assertAlmostEqual(ends[0.04][0] / ends[0.02][0], 1.0, delta=5e-4)
+        self.assertAlmostEqual(ends[0.04][1] / ends[0.02][1], 1.0, delta=5e-4)
+        self.assertGreater(ends[0.02][0], 0.0)
 
     def test_plots_are_written_from_a_run_started_from_a_steady_flow(self):
         case = shortened(steps=10)
