@@ -1,7 +1,7 @@
 # aoa1.yaml driven to its static aeroelastic equilibrium in large steps: the same flow,
 # beam, mapping and grid motion, but SIMPLE (15 outer iterations a step, backward Euler) at
 # dt = 0.02 s, 100 times aoa1.yaml's, so that the slow tail of the starting transient
-# (still 0.3 % of the tip deflection at aoa1.yaml's t = 0.6 s) is passed in 100 steps. With the time-step-independent interpolation the
+# (still 0.35 % of the tip deflection at aoa1.yaml's t = 0.6 s) is passed in 100 steps. With the time-step-independent interpolation the
 # settled state depends neither on dt nor on the under-relaxation (docs/fluid.md), so it is
 # the one aoa1.yaml tends to. Newmark with delta = 0.6 (alpha = (delta + 1/2)^2 / 4) damps
 # the beam's high modes, which dt = 0.02 does not resolve. The grid study runs it on each

@@ -219,13 +219,14 @@ TEST(FvMesh, CellGathersSumExactlyAsTheFaceLoop) {
   // The cell-parallel loops gather each cell's faces in ascending order (neighboured, then
   // owned); that is the order a loop over faces scatters them in, so the sums agree bit for
   // bit - here the matrix product, with and without the cell-face lists, on a multi-block
-  // grid whose interfaces make faces of a cell non-contiguous.
+  // grid whose interfaces make faces of a cell non-contiguous, above the parallel threshold.
   mesh::BoxSpec box;
-  box.points = {13, 9, 7};
+  box.points = {41, 33, 17};  // 20 480 cells
   box.blocks = {2, 2, 1};
   box.skew_degrees = 20.0;
   for (auto& f : box.faces) f = {Boundary::Wall, ""};
   const FvMesh m(mesh::box_grid(box));
+  ASSERT_GE(m.cells(), kParallelCells);
   const CellFaces& cf = m.cell_faces;
   std::vector<int> seen(m.faces(), 0);
   for (std::size_t c = 0; c < m.cells(); ++c) {
@@ -260,13 +261,15 @@ TEST(FvMesh, CellGathersSumExactlyAsTheFaceLoop) {
 
 TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
   // A cavity on a skewed two-block grid above the parallel threshold (19 200 cells), moved
-  // every step: PISO and SIMPLE give the same fields bit for bit on 1 and 2 threads.
+  // every step, with an outlet (the fixed-pressure terms): PISO and SIMPLE give the same
+  // fields bit for bit on 1 and 2 threads.
   mesh::BoxSpec box;
   box.points = {33, 31, 21};
   box.blocks = {2, 1, 1};
   box.skew_degrees = 15.0;
   for (auto& f : box.faces) f = {Boundary::Wall, ""};
   box.faces[3] = {Boundary::Lid, "lid"};
+  box.faces[1] = {Boundary::Outlet, ""};
   const mesh::Grid reference = mesh::box_grid(box);
   auto grid_at = [&](int n) {
     mesh::Grid g = reference;
