@@ -37,6 +37,16 @@ int main(int argc, char** argv) {
   s.pressure_solver = {1e-6, 0.05, 5000};
   s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
   if (const char* t = std::getenv("PARTITA_THREADS")) s.threads = std::atoi(t);  // default 1
+  // The pressure solver as the case file's flow.pressure_method (default multigrid).
+  if (const char* m = std::getenv("PARTITA_PRESSURE")) {
+    const std::string method = m;
+    if (method == "pcg") {
+      s.pressure_method = fluid::PressureSolver::Pcg;
+    } else if (method != "multigrid") {
+      std::fprintf(stderr, "bench_cavity3d: PARTITA_PRESSURE must be multigrid or pcg, not '%s'\n", m);
+      return 2;
+    }
+  }
   const auto t_setup = std::chrono::steady_clock::now();
   fluid::FlowSolver f(mesh::box_grid(box), s);
   const double dt = 1.0 / n;

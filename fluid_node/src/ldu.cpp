@@ -46,64 +46,114 @@ void LduMatrix::residual(const std::vector<double>& x, const std::vector<double>
 }
 
 namespace {
-double sum_abs(const std::vector<double>& v) {
-  double s = 0;
-  for (const double x : v) s += std::abs(x);
-  return s;
-}
+// Work vectors are thread_local (kept between calls, and separate for callers on different
+// threads) and used through local references: inside a parallel region a thread_local
+// name would denote each worker's own, empty copy.
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
+// Loop over cells, in parallel on large matrices.
+template <typename Body>
+void for_cells(std::size_t n, Body body) {
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
+  for (std::size_t i = 0; i < n; ++i) body(i);
 }
 
 double normalization(const LduMatrix& A, const std::vector<double>& x, const std::vector<double>& b,
                      const std::vector<double>& Ax) {
-  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
-  thread_local std::vector<double> ones, Am;  // kept between calls: no allocation per solve
+  const double mean = chunked_sum(x.size(), [&](std::size_t i) { return x[i]; }) / static_cast<double>(x.size());
+  thread_local std::vector<double> tl_ones, tl_Am;  // kept between calls: no allocation per solve
+  auto& ones = tl_ones;
+  auto& Am = tl_Am;
   ones.assign(x.size(), mean);
   A.multiply(ones, Am);
-  double s = 0;
-  for (std::size_t c = 0; c < x.size(); ++c) s += std::abs(Ax[c] - Am[c]) + std::abs(b[c] - Am[c]);
-  return s + 1e-20;
+  return chunked_sum(x.size(), [&](std::size_t c) { return std::abs(Ax[c] - Am[c]) + std::abs(b[c] - Am[c]); }) + 1e-20;
+}
+
+// The incomplete factorization (DIC/DILU) either over the whole matrix or, block-parallel,
+// over fixed contiguous blocks of cells, ignoring the couplings between blocks (as a
+// domain-decomposed DILU ignores those between processors). The blocks depend on the
+// matrix size only, so the result is the same for any number of threads.
+// Measured on the 3-D cavity at 68^3 (BiCGStab iterations per velocity component): 2.8 on
+// the whole matrix, 3.1 in blocks of 65 536 cells, 3.3 of 32 768, 4.0 of 8 192.
+constexpr std::size_t kDiluBlockCells = 32768;
+struct Blocks {
+  std::size_t count = 1, cells = 0;
+  std::size_t lo(std::size_t b) const { return b * cells / count; }
+  std::size_t hi(std::size_t b) const { return (b + 1) * cells / count; }
+};
+Blocks blocks_for(const LduMatrix& A, bool blockwise) {
+  Blocks B;
+  B.cells = A.diag.size();
+  if (blockwise && A.cell_faces) {
+    // An even number of blocks, so that two threads share them equally.
+    B.count = std::max<std::size_t>(1, B.cells / kDiluBlockCells);
+    if (B.count > 1) B.count -= B.count % 2;
+  }
+  return B;
+}
+// The faces a block factors: owned by its cells (contiguous, faces sorted by owner), with
+// the neighbour inside the block too. Without cell-face lists: all faces (one block).
+template <typename Body>
+void for_block_faces(const LduMatrix& A, const Blocks& B, std::size_t blk, bool backward, Body body) {
+  std::size_t first = 0, last = A.upper.size();
+  if (B.count > 1) {
+    first = static_cast<std::size_t>(A.cell_faces->owned_start[B.lo(blk)]);
+    last = static_cast<std::size_t>(A.cell_faces->owned_start[B.hi(blk)]);
+  }
+  const auto& n = *A.neighbour;
+  const auto hi = static_cast<int>(B.hi(blk));
+  if (!backward) {
+    for (std::size_t f = first; f < last; ++f)
+      if (n[f] < hi) body(f);
+  } else {
+    for (std::size_t f = last; f-- > first;)
+      if (n[f] < hi) body(f);
+  }
 }
 
 // Reciprocal diagonal of the incomplete factorization that keeps the diagonal only:
 // rD_n -= lower_f upper_f / rD_o in face order (owner < neighbour, sorted by owner).
-const std::vector<double>& incomplete_diagonal(const LduMatrix& A) {
-  thread_local std::vector<double> rD;
+const std::vector<double>& incomplete_diagonal(const LduMatrix& A, const Blocks& B) {
+  thread_local std::vector<double> tl_rD;
+  auto& rD = tl_rD;
   rD = A.diag;
   const auto& o = *A.owner;
   const auto& n = *A.neighbour;
-  for (std::size_t f = 0; f < A.upper.size(); ++f)
-    rD[static_cast<std::size_t>(n[f])] -= A.lower[f] * A.upper[f] / rD[static_cast<std::size_t>(o[f])];
-  for (auto& d : rD) d = 1.0 / d;
+#pragma omp parallel for schedule(static) if (B.count > 1)
+  for (std::size_t blk = 0; blk < B.count; ++blk) {
+    for_block_faces(A, B, blk, false, [&](std::size_t f) {
+      rD[static_cast<std::size_t>(n[f])] -= A.lower[f] * A.upper[f] / rD[static_cast<std::size_t>(o[f])];
+    });
+    for (std::size_t c = B.lo(blk); c < B.hi(blk); ++c) rD[c] = 1.0 / rD[c];
+  }
   return rD;
 }
 
 // w = (L D^-1 + I)... : forward and backward sweeps of the DIC/DILU preconditioner.
-void precondition(const LduMatrix& A, const std::vector<double>& rD, const std::vector<double>& r, std::vector<double>& w) {
+void precondition(const LduMatrix& A, const Blocks& B, const std::vector<double>& rD, const std::vector<double>& r,
+                  std::vector<double>& w) {
   const auto& o = *A.owner;
   const auto& n = *A.neighbour;
-  const std::size_t nf = A.upper.size();
-  for (std::size_t c = 0; c < r.size(); ++c) w[c] = rD[c] * r[c];
-  for (std::size_t f = 0; f < nf; ++f) {
-    const auto on = static_cast<std::size_t>(o[f]), nn = static_cast<std::size_t>(n[f]);
-    w[nn] -= rD[nn] * A.lower[f] * w[on];
-  }
-  for (std::size_t f = nf; f-- > 0;) {
-    const auto on = static_cast<std::size_t>(o[f]), nn = static_cast<std::size_t>(n[f]);
-    w[on] -= rD[on] * A.upper[f] * w[nn];
+#pragma omp parallel for schedule(static) if (B.count > 1)
+  for (std::size_t blk = 0; blk < B.count; ++blk) {
+    for (std::size_t c = B.lo(blk); c < B.hi(blk); ++c) w[c] = rD[c] * r[c];
+    for_block_faces(A, B, blk, false, [&](std::size_t f) {
+      const auto on = static_cast<std::size_t>(o[f]), nn = static_cast<std::size_t>(n[f]);
+      w[nn] -= rD[nn] * A.lower[f] * w[on];
+    });
+    for_block_faces(A, B, blk, true, [&](std::size_t f) {
+      const auto on = static_cast<std::size_t>(o[f]), nn = static_cast<std::size_t>(n[f]);
+      w[on] -= rD[on] * A.upper[f] * w[nn];
+    });
   }
 }
 // Residual r = b - A x, its normalization and the initial SolveResult.
 SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r,
                   double& scale) {
-  thread_local std::vector<double> Ax;
+  thread_local std::vector<double> tl_Ax;
+  auto& Ax = tl_Ax;
   A.multiply(x, Ax);
   r.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) r[i] = b[i] - Ax[i];
+  for_cells(x.size(), [&](std::size_t i) { r[i] = b[i] - Ax[i]; });
   scale = normalization(A, x, b, Ax);
   SolveResult res;
   res.initial_residual = res.final_residual = sum_abs(r) / scale;
@@ -113,26 +163,32 @@ SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::v
 
 SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
   const std::size_t N = x.size();
-  thread_local std::vector<double> r, w, p, q;
+  thread_local std::vector<double> tl_r, tl_w, tl_p, tl_q;
+  auto& r = tl_r;
+  auto& w = tl_w;
+  auto& p = tl_p;
+  auto& q = tl_q;
   w.resize(N);
   p.assign(N, 0.0);
   q.resize(N);
   double scale = 1;
   SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
-  const auto& rD = incomplete_diagonal(A);
+  // DIC over the whole matrix, as icoFoam's serial PCG, so that iteration counts compare.
+  const Blocks B = blocks_for(A, false);
+  const auto& rD = incomplete_diagonal(A, B);
   double rho_old = 1.0;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
-    precondition(A, rD, r, w);
+    precondition(A, B, rD, r, w);
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
-    for (std::size_t i = 0; i < N; ++i) p[i] = w[i] + beta * p[i];
+    for_cells(N, [&](std::size_t i) { p[i] = w[i] + beta * p[i]; });
     A.multiply(p, q);
     const double alpha = rho / dot(p, q);
-    for (std::size_t i = 0; i < N; ++i) {
+    for_cells(N, [&](std::size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
-    }
+    });
     rho_old = rho;
     res.final_residual = sum_abs(r) / scale;
     if (res.final_residual < c.tolerance || res.final_residual < c.relative * res.initial_residual) {
@@ -147,7 +203,15 @@ SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std:
 SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b,
                                 const SolverControl& c) {
   const std::size_t N = x.size();
-  thread_local std::vector<double> r, r0, p, v, y, s, z, t;
+  thread_local std::vector<double> tl_r, tl_r0, tl_p, tl_v, tl_y, tl_s, tl_z, tl_t;
+  auto& r = tl_r;
+  auto& r0 = tl_r0;
+  auto& p = tl_p;
+  auto& v = tl_v;
+  auto& y = tl_y;
+  auto& s = tl_s;
+  auto& z = tl_z;
+  auto& t = tl_t;
   p.assign(N, 0.0);
   v.assign(N, 0.0);
   y.resize(N);
@@ -157,7 +221,8 @@ SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, cons
   double scale = 1;
   SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
-  const auto& rD = incomplete_diagonal(A);
+  const Blocks B = blocks_for(A, true);
+  const auto& rD = incomplete_diagonal(A, B);
   r0 = r;
   double rho = 1, alpha = 1, omega = 1;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
@@ -165,25 +230,25 @@ SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, cons
     if (rho_new == 0.0) break;
     const double beta = (rho_new / rho) * (alpha / omega);
     rho = rho_new;
-    for (std::size_t i = 0; i < N; ++i) p[i] = r[i] + beta * (p[i] - omega * v[i]);
-    precondition(A, rD, p, y);
+    for_cells(N, [&](std::size_t i) { p[i] = r[i] + beta * (p[i] - omega * v[i]); });
+    precondition(A, B, rD, p, y);
     A.multiply(y, v);
     alpha = rho / dot(r0, v);
-    for (std::size_t i = 0; i < N; ++i) s[i] = r[i] - alpha * v[i];
+    for_cells(N, [&](std::size_t i) { s[i] = r[i] - alpha * v[i]; });
     if (sum_abs(s) / scale < c.tolerance) {
-      for (std::size_t i = 0; i < N; ++i) x[i] += alpha * y[i];
+      for_cells(N, [&](std::size_t i) { x[i] += alpha * y[i]; });
       res.final_residual = sum_abs(s) / scale;
       res.converged = true;
       return res;
     }
-    precondition(A, rD, s, z);
+    precondition(A, B, rD, s, z);
     A.multiply(z, t);
     const double tt = dot(t, t);
     omega = tt > 0 ? dot(t, s) / tt : 0.0;
-    for (std::size_t i = 0; i < N; ++i) {
+    for_cells(N, [&](std::size_t i) {
       x[i] += alpha * y[i] + omega * z[i];
       r[i] = s[i] - omega * t[i];
-    }
+    });
     res.final_residual = sum_abs(r) / scale;
     if (res.final_residual < c.tolerance || res.final_residual < c.relative * res.initial_residual) {
       res.converged = true;

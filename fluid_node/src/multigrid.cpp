@@ -8,138 +8,150 @@
 
 namespace partita::fluid {
 namespace {
-// Reductions over fixed chunks, summed in chunk order: the same for any number of threads.
-constexpr std::size_t kChunk = 4096;
 // Loops over fewer rows run on one thread: on the coarse levels waking the other threads
 // costs more than the work, and spinning threads take the core from other processes.
 constexpr int kParallelRows = 16384;
-template <typename F>
-double chunked_sum(std::size_t n, F term) {
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  std::vector<double> part(chunks, 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    double s = 0;
-    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) s += term(i);
-    part[c] = s;
-  }
-  double total = 0;
-  for (const double p : part) total += p;
-  return total;
-}
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  return chunked_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
-}
-double sum_abs(const std::vector<double>& v) {
-  return chunked_sum(v.size(), [&](std::size_t i) { return std::abs(v[i]); });
-}
 constexpr int kBlockCells = 32768;  // smaller blocks weaken the smoother (33 instead of 29 CG iterations at 2048)
 constexpr int kCoarsest = 48;
 // Piecewise-constant prolongation under-corrects smooth errors; a fixed over-correction
 // (the same every cycle, so the preconditioner stays symmetric) restores most of it.
 constexpr double kCorrectionScale = 1.8;  // measured: 56 -> 27 CG iterations per step, 3-D cavity 48^3
 
+std::size_t u(int i) { return static_cast<std::size_t>(i); }
+
+// Weights within this relative margin count as equal, and the first neighbour (the lowest
+// numbered) wins: rounding noise in the face areas of a regular grid then does not decide
+// the pairing, and the groups come out regular.
+// Measured on the 3-D cavity at 68^3: 26.3 -> 22.4 CG iterations per step.
+constexpr double kTie = 1e-6;
+
 // Pairs every cell with its unpaired neighbour of largest |coefficient| (or joins the
 // group of its strongest paired neighbour); returns cell -> group.
-std::vector<int> pair_cells(int n, const std::vector<int>& row, const std::vector<int>& col, const std::vector<double>& val) {
-  std::vector<int> group(static_cast<std::size_t>(n), -1);
+template <typename Level>
+std::vector<int> pair_cells(const Level& L) {
+  std::vector<int> group(u(L.n), -1);
   int ng = 0;
-  for (int i = 0; i < n; ++i) {
-    if (group[static_cast<std::size_t>(i)] >= 0) continue;
+  for (int i = 0; i < L.n; ++i) {
+    if (group[u(i)] >= 0) continue;
     int best = -1, joined = -1;
     double wbest = -1, wjoin = -1;
-    for (int k = row[static_cast<std::size_t>(i)]; k < row[static_cast<std::size_t>(i) + 1]; ++k) {
-      const int j = col[static_cast<std::size_t>(k)];
-      const double w = std::abs(val[static_cast<std::size_t>(k)]);
-      if (group[static_cast<std::size_t>(j)] < 0 && w > wbest) wbest = w, best = j;
-      if (group[static_cast<std::size_t>(j)] >= 0 && w > wjoin) wjoin = w, joined = j;
-    }
+    L.for_entries(i, [&](int k) {
+      const int j = L.col[u(k)];
+      const double w = std::abs(L.val[u(k)]);
+      if (group[u(j)] < 0 && w > wbest * (1 + kTie)) wbest = w, best = j;
+      if (group[u(j)] >= 0 && w > wjoin * (1 + kTie)) wjoin = w, joined = j;
+    });
     if (best >= 0) {
-      group[static_cast<std::size_t>(i)] = group[static_cast<std::size_t>(best)] = ng++;
+      group[u(i)] = group[u(best)] = ng++;
     } else if (joined >= 0) {
-      group[static_cast<std::size_t>(i)] = group[static_cast<std::size_t>(joined)];
+      group[u(i)] = group[u(joined)];
     } else {
-      group[static_cast<std::size_t>(i)] = ng++;
+      group[u(i)] = ng++;
     }
   }
   return group;
 }
 }  // namespace
 
-int Multigrid::blocks_of(int n) { return std::max(1, n / kBlockCells); }
-
-// y = A x on a level (rows in parallel).
-void Multigrid::multiply(const Level& L, const std::vector<double>& x, std::vector<double>& y) {
-  y.resize(static_cast<std::size_t>(L.n));
-#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
-  for (int i = 0; i < L.n; ++i) {
-    double s = L.diag[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
-    for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k)
-      s += L.val[static_cast<std::size_t>(k)] * x[static_cast<std::size_t>(L.col[static_cast<std::size_t>(k)])];
-    y[static_cast<std::size_t>(i)] = s;
-  }
+// An even number of blocks, so that two threads share them equally; levels too small for
+// two full blocks but large enough for threads get two.
+int Multigrid::blocks_of(int n) {
+  const int b = n / kBlockCells;
+  if (b > 1) return b - b % 2;
+  return n >= kParallelRows ? 2 : 1;
 }
 
-void Multigrid::residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) {
-  multiply(L, x, r);
-#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
-  for (int i = 0; i < L.n; ++i) r[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(i)];
+// Per block, the lower entries whose column lies in an earlier block; and each coarse
+// cell's members (for the restriction's gather).
+void Multigrid::index_level(Level& L) {
+  L.blocks = blocks_of(L.n);
+  L.cross_start.assign(u(L.blocks) + 1, 0);
+  L.cross.clear();
+  L.cross_row.clear();
+  for (int blk = 0; blk < L.blocks; ++blk) {
+    const int lo = L.block_lo(blk), hi = L.block_lo(blk + 1);
+    for (int i = lo; i < hi; ++i)
+      for (int k = L.lower[u(i)]; k < L.lower[u(i) + 1]; ++k)
+        if (L.col[u(k)] < lo) L.cross.push_back(k), L.cross_row.push_back(i);
+    L.cross_start[u(blk) + 1] = static_cast<int>(L.cross.size());
+  }
+  if (L.group.empty()) return;
+  const int ng = 1 + *std::max_element(L.group.begin(), L.group.end());
+  L.members_start.assign(u(ng) + 1, 0);
+  for (const int g : L.group) ++L.members_start[u(g) + 1];
+  std::partial_sum(L.members_start.begin(), L.members_start.end(), L.members_start.begin());
+  L.members.assign(L.group.size(), 0);
+  std::vector<int> fill(L.members_start.begin(), L.members_start.end() - 1);
+  for (int i = 0; i < L.n; ++i) L.members[u(fill[u(L.group[u(i)])]++)] = i;
 }
 
 // The coarse level's pattern for `group` (ng coarse cells), and F.to_coarse.
 Multigrid::Level Multigrid::coarse_pattern(Level& F, const std::vector<int>& group, int ng) {
   Level C;
   C.n = ng;
-  std::vector<std::vector<int>> cols(static_cast<std::size_t>(ng));
+  std::vector<std::vector<int>> cols(u(ng));
   for (int i = 0; i < F.n; ++i) {
-    const int I = group[static_cast<std::size_t>(i)];
-    for (int k = F.row[static_cast<std::size_t>(i)]; k < F.row[static_cast<std::size_t>(i) + 1]; ++k) {
-      const int J = group[static_cast<std::size_t>(F.col[static_cast<std::size_t>(k)])];
-      if (J != I) cols[static_cast<std::size_t>(I)].push_back(J);
-    }
+    const int I = group[u(i)];
+    F.for_entries(i, [&](int k) {
+      const int J = group[u(F.col[u(k)])];
+      if (J != I) cols[u(I)].push_back(J);
+    });
   }
-  C.row.assign(static_cast<std::size_t>(ng) + 1, 0);
+  // The lower parts of all rows first, then the upper parts.
+  C.lower.assign(u(ng) + 1, 0);
+  C.upper.assign(u(ng) + 1, 0);
   for (int I = 0; I < ng; ++I) {
-    auto& c = cols[static_cast<std::size_t>(I)];
+    auto& c = cols[u(I)];
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
-    C.row[static_cast<std::size_t>(I) + 1] = C.row[static_cast<std::size_t>(I)] + static_cast<int>(c.size());
-    C.col.insert(C.col.end(), c.begin(), c.end());
+    const int below = static_cast<int>(std::lower_bound(c.begin(), c.end(), I) - c.begin());
+    C.lower[u(I) + 1] = C.lower[u(I)] + below;
+    C.upper[u(I) + 1] = C.upper[u(I)] + static_cast<int>(c.size()) - below;
+  }
+  const int nl = C.lower[u(ng)];
+  for (auto& k : C.upper) k += nl;
+  C.col.assign(u(C.upper[u(ng)]), 0);
+  for (int I = 0; I < ng; ++I) {
+    const auto& c = cols[u(I)];
+    const long below = C.lower[u(I) + 1] - C.lower[u(I)];
+    std::copy(c.begin(), c.begin() + below, C.col.begin() + C.lower[u(I)]);
+    std::copy(c.begin() + below, c.end(), C.col.begin() + C.upper[u(I)]);
   }
   C.val.assign(C.col.size(), 0.0);
-  C.diag.assign(static_cast<std::size_t>(ng), 0.0);
+  C.diag.assign(u(ng), 0.0);
   F.to_coarse.assign(F.col.size(), 0);
   for (int i = 0; i < F.n; ++i) {
-    const int I = group[static_cast<std::size_t>(i)];
-    for (int k = F.row[static_cast<std::size_t>(i)]; k < F.row[static_cast<std::size_t>(i) + 1]; ++k) {
-      const int J = group[static_cast<std::size_t>(F.col[static_cast<std::size_t>(k)])];
+    const int I = group[u(i)];
+    F.for_entries(i, [&](int k) {
+      const int J = group[u(F.col[u(k)])];
       if (J == I) {
-        F.to_coarse[static_cast<std::size_t>(k)] = -1 - I;
+        F.to_coarse[u(k)] = -1 - I;
       } else {
-        const auto b = C.col.begin() + C.row[static_cast<std::size_t>(I)];
-        const auto e = C.col.begin() + C.row[static_cast<std::size_t>(I) + 1];
-        F.to_coarse[static_cast<std::size_t>(k)] = static_cast<int>(std::lower_bound(b, e, J) - C.col.begin());
+        const int first = J < I ? C.lower[u(I)] : C.upper[u(I)], last = J < I ? C.lower[u(I) + 1] : C.upper[u(I) + 1];
+        F.to_coarse[u(k)] = static_cast<int>(std::lower_bound(C.col.begin() + first, C.col.begin() + last, J) - C.col.begin());
       }
-    }
+    });
   }
   return C;
 }
 
 // Coarse coefficients: sums of the fine ones (diagonal, and connections inside a group).
 void Multigrid::scatter_values(const Level& F, const std::vector<int>& group, Level& C) {
-  std::fill(C.val.begin(), C.val.end(), 0.0);
-  std::fill(C.diag.begin(), C.diag.end(), 0.0);
+  sum_val_.assign(C.val.size(), 0.0);
+  sum_diag_.assign(C.diag.size(), 0.0);
   for (int i = 0; i < F.n; ++i) {
-    C.diag[static_cast<std::size_t>(group[static_cast<std::size_t>(i)])] += F.diag[static_cast<std::size_t>(i)];
-    for (int k = F.row[static_cast<std::size_t>(i)]; k < F.row[static_cast<std::size_t>(i) + 1]; ++k) {
-      const int t = F.to_coarse[static_cast<std::size_t>(k)];
+    sum_diag_[u(group[u(i)])] += F.diag[u(i)];
+    F.for_entries(i, [&](int k) {
+      const int t = F.to_coarse[u(k)];
       if (t < 0) {
-        C.diag[static_cast<std::size_t>(-1 - t)] += F.val[static_cast<std::size_t>(k)];
+        sum_diag_[u(-1 - t)] += F.val[u(k)];
       } else {
-        C.val[static_cast<std::size_t>(t)] += F.val[static_cast<std::size_t>(k)];
+        sum_val_[u(t)] += F.val[u(k)];
       }
-    }
+    });
   }
+  std::copy(sum_val_.begin(), sum_val_.end(), C.val.begin());
+  std::copy(sum_diag_.begin(), sum_diag_.end(), C.diag.begin());
 }
 
 void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
@@ -148,27 +160,30 @@ void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
   faces_ = A.upper.size();
   const auto& o = *A.owner;
   const auto& nb = *A.neighbour;
-  // Level 0 in CSR.
+  // Level 0: a face is a lower entry of its neighbour's row and an upper entry of its
+  // owner's; with faces sorted by owner, each row's lower columns come out ascending.
   Level L0;
   L0.n = static_cast<int>(cells_);
-  std::vector<int> count(cells_ + 1, 0);
+  L0.lower.assign(cells_ + 1, 0);
+  L0.upper.assign(cells_ + 1, 0);
   for (std::size_t f = 0; f < faces_; ++f) {
-    ++count[static_cast<std::size_t>(o[f]) + 1];
-    ++count[static_cast<std::size_t>(nb[f]) + 1];
+    ++L0.lower[u(nb[f]) + 1];
+    ++L0.upper[u(o[f]) + 1];
   }
-  std::partial_sum(count.begin(), count.end(), count.begin());
-  L0.row = count;
+  L0.upper[0] = static_cast<int>(faces_);
+  std::partial_sum(L0.lower.begin(), L0.lower.end(), L0.lower.begin());
+  std::partial_sum(L0.upper.begin(), L0.upper.end(), L0.upper.begin());
   L0.col.assign(2 * faces_, 0);
   L0.val.assign(2 * faces_, 0.0);
   face_upper_.assign(faces_, 0);
   face_lower_.assign(faces_, 0);
-  std::vector<int> fill(L0.row.begin(), L0.row.end() - 1);
+  std::vector<int> fill_lower(L0.lower.begin(), L0.lower.end() - 1), fill_upper(L0.upper.begin(), L0.upper.end() - 1);
   for (std::size_t f = 0; f < faces_; ++f) {
-    const auto a = static_cast<std::size_t>(o[f]), b = static_cast<std::size_t>(nb[f]);
-    face_upper_[f] = fill[a];
-    L0.col[static_cast<std::size_t>(fill[a]++)] = static_cast<int>(b);
-    face_lower_[f] = fill[b];
-    L0.col[static_cast<std::size_t>(fill[b]++)] = static_cast<int>(a);
+    const auto a = u(o[f]), b = u(nb[f]);
+    face_upper_[f] = fill_upper[a];
+    L0.col[u(fill_upper[a]++)] = static_cast<int>(b);
+    face_lower_[f] = fill_lower[b];
+    L0.col[u(fill_lower[b]++)] = static_cast<int>(a);
   }
   levels_.push_back(std::move(L0));
   // Agglomerate on a hierarchy of weights (the given ones, or the coefficients), summed
@@ -176,20 +191,19 @@ void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
   update_values(A);
   if (weights)
     for (std::size_t f = 0; f < faces_; ++f)
-      levels_[0].val[static_cast<std::size_t>(face_upper_[f])] = levels_[0].val[static_cast<std::size_t>(face_lower_[f])] =
-          (*weights)[f];
+      levels_[0].val[u(face_upper_[f])] = levels_[0].val[u(face_lower_[f])] = (*weights)[f];
   // Coarsen until small: each level pairs cells along their strongest connection twice
   // (about 4 fine cells per coarse cell).
   while (levels_.back().n > kCoarsest) {
     Level& F = levels_.back();
-    std::vector<int> first = pair_cells(F.n, F.row, F.col, F.val);
+    std::vector<int> first = pair_cells(F);
     int n1 = 1 + *std::max_element(first.begin(), first.end());
     if (n1 >= F.n) break;  // nothing to agglomerate
     Level mid = coarse_pattern(F, first, n1);
     scatter_values(F, first, mid);
-    const std::vector<int> second = pair_cells(mid.n, mid.row, mid.col, mid.val);
+    const std::vector<int> second = pair_cells(mid);
     F.group.resize(first.size());
-    for (std::size_t i = 0; i < first.size(); ++i) F.group[i] = second[static_cast<std::size_t>(first[i])];
+    for (std::size_t i = 0; i < first.size(); ++i) F.group[i] = second[u(first[i])];
     const int ng = 1 + *std::max_element(F.group.begin(), F.group.end());
     Level C = coarse_pattern(F, F.group, ng);
     scatter_values(F, F.group, C);
@@ -197,39 +211,40 @@ void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
   }
   update_values(A);
   for (auto& L : levels_) {
-    L.r.assign(static_cast<std::size_t>(L.n), 0.0);
-    L.x.assign(static_cast<std::size_t>(L.n), 0.0);
-    L.b.assign(static_cast<std::size_t>(L.n), 0.0);
+    index_level(L);
+    L.r.assign(u(L.n), 0.0);
+    L.x.assign(u(L.n), 0.0);
+    L.b.assign(u(L.n), 0.0);
   }
 }
 
 void Multigrid::update_values(const LduMatrix& A) {
   Level& L0 = levels_[0];
-  L0.diag = A.diag;
+  L0.diag.assign(A.diag.begin(), A.diag.end());
   for (std::size_t f = 0; f < faces_; ++f) {
-    L0.val[static_cast<std::size_t>(face_upper_[f])] = A.upper[f];
-    L0.val[static_cast<std::size_t>(face_lower_[f])] = A.lower[f];
+    L0.val[u(face_upper_[f])] = A.upper[f];
+    L0.val[u(face_lower_[f])] = A.lower[f];
   }
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) scatter_values(levels_[l], levels_[l].group, levels_[l + 1]);
 }
 
+// Block Gauss-Seidel over a fixed number of contiguous blocks (by level size only): within
+// a block the latest values, across blocks the values from before the sweep. The blocks
+// run in parallel and the result is the same for any number of threads.
 void Multigrid::gauss_seidel(Level& L, bool forward) {
-  // Block Gauss-Seidel over a fixed number of contiguous blocks (by level size only): within
-  // a block the latest values, across blocks the values from before the sweep. The blocks
-  // run in parallel and the result is the same for any number of threads.
-  const int nb = blocks_of(L.n);
+  const int nb = L.blocks;
   std::vector<double>& before = L.r;
   if (nb > 1) before = L.x;
 #pragma omp parallel for schedule(static) if (nb > 1)
   for (int blk = 0; blk < nb; ++blk) {
-    const int lo = static_cast<int>(static_cast<long>(blk) * L.n / nb), hi = static_cast<int>(static_cast<long>(blk + 1) * L.n / nb);
+    const int lo = L.block_lo(blk), hi = L.block_lo(blk + 1);
     auto row = [&](int i) {
-      double s = L.b[static_cast<std::size_t>(i)];
-      for (int k = L.row[static_cast<std::size_t>(i)]; k < L.row[static_cast<std::size_t>(i) + 1]; ++k) {
-        const int j = L.col[static_cast<std::size_t>(k)];
-        s -= L.val[static_cast<std::size_t>(k)] * (nb == 1 || (j >= lo && j < hi) ? L.x : before)[static_cast<std::size_t>(j)];
-      }
-      L.x[static_cast<std::size_t>(i)] = s / L.diag[static_cast<std::size_t>(i)];
+      double s = L.b[u(i)];
+      L.for_entries(i, [&](int k) {
+        const int j = L.col[u(k)];
+        s -= L.val[u(k)] * (nb == 1 || (j >= lo && j < hi) ? L.x : before)[u(j)];
+      });
+      L.x[u(i)] = s / L.diag[u(i)];
     };
     if (forward) {
       for (int i = lo; i < hi; ++i) row(i);
@@ -239,26 +254,62 @@ void Multigrid::gauss_seidel(Level& L, bool forward) {
   }
 }
 
+// The forward sweep from x = 0, then r = b - A x. In that sweep the upper parts and the
+// other blocks are still zero, so it reads the lower parts only; and each row's update
+// zeroed b - D x - (lower part inside the block) x, so the residual needs only the upper
+// parts and the lower entries into earlier blocks. Each pass reads half the matrix.
+void Multigrid::forward_sweep_and_residual(Level& L) {
+#pragma omp parallel for schedule(static) if (L.blocks > 1)
+  for (int blk = 0; blk < L.blocks; ++blk) {
+    const int lo = L.block_lo(blk), hi = L.block_lo(blk + 1);
+    for (int i = lo; i < hi; ++i) {
+      double s = L.b[u(i)];
+      for (int k = L.lower[u(i)]; k < L.lower[u(i) + 1]; ++k) {
+        const int j = L.col[u(k)];
+        if (j >= lo) s -= L.val[u(k)] * L.x[u(j)];
+      }
+      L.x[u(i)] = s / L.diag[u(i)];
+    }
+  }
+#pragma omp parallel for schedule(static) if (L.blocks > 1)
+  for (int blk = 0; blk < L.blocks; ++blk) {
+    const int lo = L.block_lo(blk), hi = L.block_lo(blk + 1);
+    for (int i = lo; i < hi; ++i) {
+      double s = 0;
+      for (int k = L.upper[u(i)]; k < L.upper[u(i) + 1]; ++k) s -= L.val[u(k)] * L.x[u(L.col[u(k)])];
+      L.r[u(i)] = s;
+    }
+    for (int c = L.cross_start[u(blk)]; c < L.cross_start[u(blk) + 1]; ++c) {
+      const int k = L.cross[u(c)];
+      L.r[u(L.cross_row[u(c)])] -= L.val[u(k)] * L.x[u(L.col[u(k)])];
+    }
+  }
+}
+
 // x = M^-1 b on `level` with x starting at zero (b, x in the level's work vectors).
 void Multigrid::vcycle(std::size_t l) {
   Level& L = levels_[l];
-  std::fill(L.x.begin(), L.x.end(), 0.0);
   if (l + 1 == levels_.size()) {
+    std::fill(L.x.begin(), L.x.end(), 0.0);
     for (int s = 0; s < 20; ++s) {
       gauss_seidel(L, true);
       gauss_seidel(L, false);
     }
     return;
   }
-  gauss_seidel(L, true);
+  forward_sweep_and_residual(L);
   Level& C = levels_[l + 1];
-  residual(L, L.x, L.b, L.r);
-  std::fill(C.b.begin(), C.b.end(), 0.0);
-  for (int i = 0; i < L.n; ++i) C.b[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])] += L.r[static_cast<std::size_t>(i)];
-  vcycle(l + 1);
-  const double scale = kCorrectionScale;
+  // Restriction: each coarse cell sums its fine cells' residuals, in ascending order.
 #pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
-  for (int i = 0; i < L.n; ++i) L.x[static_cast<std::size_t>(i)] += scale * C.x[static_cast<std::size_t>(L.group[static_cast<std::size_t>(i)])];
+  for (int I = 0; I < C.n; ++I) {
+    double s = 0;
+    for (int m = L.members_start[u(I)]; m < L.members_start[u(I) + 1]; ++m) s += L.r[u(L.members[u(m)])];
+    C.b[u(I)] = s;
+  }
+  vcycle(l + 1);
+  const auto scale = kCorrectionScale;
+#pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
+  for (int i = 0; i < L.n; ++i) L.x[u(i)] += scale * C.x[u(L.group[u(i)])];
   gauss_seidel(L, false);
 }
 
@@ -277,15 +328,15 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
   p.assign(N, 0.0);
   q.resize(N);
   A.multiply(x, Ax);
+#pragma omp parallel for schedule(static) if (N >= kParallelRows)
   for (std::size_t i = 0; i < N; ++i) r[i] = b[i] - Ax[i];
   // Normalization as the other solvers (ldu.cpp).
-  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(N);
+  const double mean = chunked_sum(N, [&](std::size_t i) { return x[i]; }) / static_cast<double>(N);
   auto& ones = ones_;
   auto& Am = Am_;
   ones.assign(N, mean);
   A.multiply(ones, Am);
-  double scale = 1e-20;
-  for (std::size_t i = 0; i < N; ++i) scale += std::abs(Ax[i] - Am[i]) + std::abs(b[i] - Am[i]);
+  const double scale = 1e-20 + chunked_sum(N, [&](std::size_t i) { return std::abs(Ax[i] - Am[i]) + std::abs(b[i] - Am[i]); });
   SolveResult res;
   res.initial_residual = res.final_residual = sum_abs(r) / scale;
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
@@ -297,11 +348,11 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
     const std::vector<double>& w = L0.x;
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N >= kParallelRows)
     for (std::size_t i = 0; i < N; ++i) p[i] = w[i] + beta * p[i];
-    multiply(L0, p, q);
+    A.multiply(p, q);
     const double alpha = rho / dot(p, q);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N >= kParallelRows)
     for (std::size_t i = 0; i < N; ++i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];

@@ -3,6 +3,8 @@
 // coefficient per interior face) and the Krylov solvers the flow solver uses on them:
 // conjugate gradients with diagonal-based incomplete Cholesky (DIC) for the symmetric
 // pressure equation, BiCGStab with diagonal-based incomplete LU (DILU) for momentum.
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,10 +31,35 @@ struct CellFaces {
 // Loops over fewer cells run on one thread (waking threads costs more than the work).
 constexpr std::size_t kParallelCells = 16384;
 
+// Sum of term(0 .. n-1) over fixed chunks, added in chunk order: the same for any number
+// of threads.
+template <typename Term>
+double chunked_sum(std::size_t n, Term term) {
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> part(chunks, 0.0);
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    double s = 0;
+    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) s += term(i);
+    part[c] = s;
+  }
+  double total = 0;
+  for (const double p : part) total += p;
+  return total;
+}
+template <typename T>
+double dot(const std::vector<T>& a, const std::vector<double>& b) {
+  return chunked_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
+}
+inline double sum_abs(const std::vector<double>& v) {
+  return chunked_sum(v.size(), [&](std::size_t i) { return std::abs(v[i]); });
+}
+
 struct LduMatrix {
   const std::vector<int>* owner = nullptr;      // face -> row of upper / column of lower
   const std::vector<int>* neighbour = nullptr;
-  const CellFaces* cell_faces = nullptr;        // if given, multiply runs cell-parallel
+  const CellFaces* cell_faces = nullptr;        // if given, multiply runs cell-parallel and DILU block-parallel
   std::vector<double> diag, upper, lower;       // A[o][n] = upper[f], A[n][o] = lower[f]
   void resize(std::size_t cells, std::size_t faces);
   void zero();

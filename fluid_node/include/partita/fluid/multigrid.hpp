@@ -27,26 +27,39 @@ class Multigrid {
  private:
   struct Level {
     int n = 0;
-    std::vector<int> row, col;        // CSR without the diagonal
+    // Off-diagonal entries in CSR with each row's lower part (columns below the row) and
+    // upper part apart: entries [lower[i], lower[i+1]) and [upper[i], upper[i+1]) of col
+    // and val, all lower parts before all upper parts, columns ascending within each.
+    std::vector<int> lower, upper, col;
     std::vector<double> val, diag;
-    std::vector<int> group;           // cell -> coarse cell (empty on the coarsest level)
-    std::vector<int> to_coarse;       // CSR entry -> coarse entry, or -1 - coarse row (into the diagonal)
-    std::vector<double> r, x, b;      // work vectors
+    int blocks = 1;                        // Gauss-Seidel blocks (blocks_of(n))
+    std::vector<int> cross_start, cross, cross_row;  // per block: lower entries into earlier blocks, and their rows
+    std::vector<int> group;                // cell -> coarse cell (empty on the coarsest level)
+    std::vector<int> members_start, members;  // coarse cell -> its cells, ascending
+    std::vector<int> to_coarse;            // entry -> coarse entry, or -1 - coarse row (into the diagonal)
+    std::vector<double> r, x, b;            // work vectors
+    int block_lo(int blk) const { return static_cast<int>(static_cast<long>(blk) * n / blocks); }
+    template <typename F>
+    void for_entries(int i, F fn) const {
+      for (int k = lower[static_cast<std::size_t>(i)]; k < lower[static_cast<std::size_t>(i) + 1]; ++k) fn(k);
+      for (int k = upper[static_cast<std::size_t>(i)]; k < upper[static_cast<std::size_t>(i) + 1]; ++k) fn(k);
+    }
   };
   void build(const LduMatrix& A, const std::vector<double>* weights);
   static Level coarse_pattern(Level& fine, const std::vector<int>& group, int coarse_cells);
-  static void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
+  static void index_level(Level& L);
+  void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
   void update_values(const LduMatrix& A);
   void vcycle(std::size_t level);
   static void gauss_seidel(Level& L, bool forward);
+  static void forward_sweep_and_residual(Level& L);
   static int blocks_of(int cells);
-  static void multiply(const Level& L, const std::vector<double>& x, std::vector<double>& y);
-  static void residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r);
 
   std::vector<Level> levels_;
   std::vector<int> face_upper_, face_lower_;  // LDU face -> CSR entry of level 0
   std::size_t cells_ = 0, faces_ = 0;
   std::vector<double> r_, p_, q_, Ax_, ones_, Am_;  // Krylov work vectors, kept between solves
+  std::vector<double> sum_val_, sum_diag_;          // coarse coefficients summed in double
 };
 
 }  // namespace partita::fluid
