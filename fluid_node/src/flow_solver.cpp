@@ -256,7 +256,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   for (int c = 0; c < 3; ++c) std::fill(source_[c].begin(), source_[c].end(), 0.0);
   std::array<std::vector<Eigen::Vector3d>, 3> grad;
   for (int c = 0; c < 3; ++c) gradient(u_[c], ub_[c], grad[c]);
-  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+  auto add_face = [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
     const Eigen::Vector3d& S = mesh_.area[f];
     const Eigen::Vector3d& d = mesh_.delta[f];
@@ -300,7 +300,24 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
         }
       }
     }
+  };
+  // Block-parallel: each block of cells adds the faces inside it (their cells are its own);
+  // the faces between blocks follow in one pass. The blocks depend on the cell count only,
+  // so the sums are the same for any number of threads.
+  const CellBlocks blocks(N, kBlockCells);
+  const auto& owned = mesh_.cell_faces.owned_start;
+#pragma omp parallel for schedule(static) if (blocks.count > 1)
+  for (std::size_t b = 0; b < blocks.count; ++b) {
+    const auto hi = static_cast<int>(blocks.hi(b));
+    for (auto f = static_cast<std::size_t>(owned[blocks.lo(b)]); f < static_cast<std::size_t>(owned[blocks.hi(b)]); ++f)
+      if (mesh_.neighbour[f] < hi) add_face(f);
   }
+  if (blocks.count > 1)
+    for (std::size_t b = 0; b < blocks.count; ++b) {
+      const auto hi = static_cast<int>(blocks.hi(b));
+      for (auto f = static_cast<std::size_t>(owned[blocks.lo(b)]); f < static_cast<std::size_t>(owned[blocks.hi(b)]); ++f)
+        if (mesh_.neighbour[f] >= hi) add_face(f);
+    }
   slip_faces_.clear();
   slip_coefficient_.clear();
   for (auto& v : slip_velocity_) v.clear();
@@ -329,6 +346,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   time_coefficient_ = time_coefficient_old_ = 0.0;
   if (transient()) {
     const bool bdf2 = second_order() && have_old2_;
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
       A_.diag[c] += (bdf2 ? 1.5 : 1.0) * rho * J_[c] / dt;
       for (int q = 0; q < 3; ++q)
@@ -340,12 +358,14 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
   }
   if (relax) {
     const double a = settings_.relax_velocity;
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
       const double d0 = A_.diag[c];
       A_.diag[c] = d0 / a;
       for (int q = 0; q < 3; ++q) source_[q][c] += (1 - a) / a * d0 * u_[q][c];
     }
   }
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
   for (std::size_t c = 0; c < N; ++c) rAU_[c] = mesh_.volume[c] / A_.diag[c];
 }
 
@@ -459,20 +479,19 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   auto& c1 = work_.c1;
   auto& c2 = work_.c2;
   auto& cr = work_.cr;
-  phi.assign(F, 0.0);
-  rAUf.assign(F, 0.0);
-  c1.assign(N, 0.0);
-  c2.assign(N, 0.0);
-  cr.assign(N, 0.0);
+  phi.resize(F);  // each written below
+  rAUf.resize(F);
+  c1.resize(N);
+  c2.resize(N);
+  cr.resize(N);
   auto& rest = work_.rest;  // a_P HbyA without the old-level and relaxation sources, per cell
   if (tsi) {
+    const bool unsteady = transient();
 #pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
-      if (transient()) {
-        c1[c] = time_coefficient_ * rho * J_old_[c] / dt;
-        c2[c] = time_coefficient_old_ * rho * J_old2_[c] / dt;
-      }
-      if (relax) cr[c] = (1 - settings_.relax_velocity) * A_.diag[c];
+      c1[c] = unsteady ? time_coefficient_ * rho * J_old_[c] / dt : 0.0;
+      c2[c] = unsteady ? time_coefficient_old_ * rho * J_old2_[c] / dt : 0.0;
+      cr[c] = relax ? (1 - settings_.relax_velocity) * A_.diag[c] : 0.0;
     }
     for (int q = 0; q < 3; ++q) {
       rest[q].resize(N);
@@ -517,24 +536,26 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   }
   // SIMPLEC: the pressure equation with V / (a_P - sum a_nb) instead of V / a_P; the
   // difference of the two times the current pressure gradient moves into HbyA.
-  auto& rA = work_.rA;
-  auto& rAf = work_.rAf;
-  rA = rAU_;
-  rAf = rAUf;
-  if (relax && settings_.consistent) {
+  // V/a_P per cell and face; SIMPLEC's own in work_, otherwise the ones above as they are.
+  const bool simplec = relax && settings_.consistent;
+  const std::vector<double>& rA = simplec ? work_.rA : rAU_;
+  const std::vector<double>& rAf = simplec ? work_.rAf : rAUf;
+  if (simplec) {
+    work_.rA.resize(N);
+    work_.rAf.resize(F);
     auto& rowsum = work_.rowsum;
     rowsum.assign(N, 0.0);
     for (std::size_t f = 0; f < F; ++f) {
       rowsum[static_cast<std::size_t>(mesh_.owner[f])] += A_.upper[f];
       rowsum[static_cast<std::size_t>(mesh_.neighbour[f])] += A_.lower[f];
     }
-    for (std::size_t c = 0; c < N; ++c) rA[c] = mesh_.volume[c] / (A_.diag[c] + rowsum[c]);
+    for (std::size_t c = 0; c < N; ++c) work_.rA[c] = mesh_.volume[c] / (A_.diag[c] + rowsum[c]);
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const double w = mesh_.weight[f];
-      rAf[f] = tsi ? (w * mesh_.volume[o] + (1 - w) * mesh_.volume[n]) /
-                         (w * (A_.diag[o] + rowsum[o]) + (1 - w) * (A_.diag[n] + rowsum[n]))
-                   : w * rA[o] + (1 - w) * rA[n];
+      work_.rAf[f] = tsi ? (w * mesh_.volume[o] + (1 - w) * mesh_.volume[n]) /
+                               (w * (A_.diag[o] + rowsum[o]) + (1 - w) * (A_.diag[n] + rowsum[n]))
+                         : w * rA[o] + (1 - w) * rA[n];
       const Eigen::Vector3d& S = mesh_.area[f];
       const double k = S.squaredNorm() / S.dot(mesh_.delta[f]);
       phi[f] += (rAf[f] - rAUf[f]) * k * (p_[n] - p_[o]);
@@ -556,7 +577,7 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
   auto& coef = work_.coef;
   auto& rhs = work_.rhs;
   auto& bcoef = work_.bcoef;
-  rhs.assign(N, 0.0);
+  rhs.resize(N);  // each cell's written below
   const bool same_matrix = pressure_matrix_current_;
   if (!same_matrix) assemble_pressure_matrix(rA, rAf);
   pressure_matrix_current_ = !relax;  // SIMPLE changes the momentum matrix every outer iteration

@@ -73,22 +73,10 @@ double normalization(const LduMatrix& A, const std::vector<double>& x, const std
 // domain-decomposed DILU ignores those between processors). The blocks depend on the
 // matrix size only, so the result is the same for any number of threads.
 // Measured on the 3-D cavity at 68^3 (BiCGStab iterations per velocity component): 2.8 on
-// the whole matrix, 3.1 in blocks of 65 536 cells, 3.3 of 32 768, 4.0 of 8 192.
-constexpr std::size_t kDiluBlockCells = 32768;
-struct Blocks {
-  std::size_t count = 1, cells = 0;
-  std::size_t lo(std::size_t b) const { return b * cells / count; }
-  std::size_t hi(std::size_t b) const { return (b + 1) * cells / count; }
-};
+// the whole matrix, 3.1 in blocks of 65 536 cells, 3.3 of 32 768 (kBlockCells), 4.0 of 8 192.
+using Blocks = CellBlocks;
 Blocks blocks_for(const LduMatrix& A, bool blockwise) {
-  Blocks B;
-  B.cells = A.diag.size();
-  if (blockwise && A.cell_faces) {
-    // An even number of blocks, so that two threads share them equally.
-    B.count = std::max<std::size_t>(1, B.cells / kDiluBlockCells);
-    if (B.count > 1) B.count -= B.count % 2;
-  }
-  return B;
+  return CellBlocks(A.diag.size(), blockwise && A.cell_faces ? kBlockCells : A.diag.size() + 1);
 }
 // The faces a block factors: owned by its cells (contiguous, faces sorted by owner), with
 // the neighbour inside the block too. Without cell-face lists: all faces (one block).

@@ -11,7 +11,6 @@ namespace {
 // Loops over fewer rows run on one thread: on the coarse levels waking the other threads
 // costs more than the work, and spinning threads take the core from other processes.
 constexpr int kParallelRows = 16384;
-constexpr int kBlockCells = 32768;  // smaller blocks weaken the smoother (33 instead of 29 CG iterations at 2048)
 constexpr int kCoarsest = 48;
 // Piecewise-constant prolongation under-corrects smooth errors; a fixed over-correction
 // (the same every cycle, so the preconditioner stays symmetric) restores most of it.
@@ -55,8 +54,9 @@ std::vector<int> pair_cells(const Level& L) {
 
 // An even number of blocks, so that two threads share them equally; levels too small for
 // two full blocks but large enough for threads get two.
+// (Smaller blocks weaken the smoother: 33 instead of 29 CG iterations at 2048 cells.)
 int Multigrid::blocks_of(int n) {
-  const int b = n / kBlockCells;
+  const int b = n / static_cast<int>(kBlockCells);
   if (b > 1) return b - b % 2;
   return n >= kParallelRows ? 2 : 1;
 }
@@ -233,9 +233,13 @@ void Multigrid::update_values(const LduMatrix& A) {
 // run in parallel and the result is the same for any number of threads.
 void Multigrid::gauss_seidel(Level& L, bool forward) {
   const int nb = L.blocks;
-  std::vector<double>& before = L.r;
-  if (nb > 1) before = L.x;
-#pragma omp parallel for schedule(static) if (nb > 1)
+  std::vector<double>& before = L.r;  // a copy of x from before the sweep
+#pragma omp parallel if (nb > 1)
+  {
+#pragma omp for schedule(static)
+  for (int blk = 0; blk < nb; ++blk)
+    if (nb > 1) std::copy(L.x.begin() + L.block_lo(blk), L.x.begin() + L.block_lo(blk + 1), before.begin() + L.block_lo(blk));
+#pragma omp for schedule(static)
   for (int blk = 0; blk < nb; ++blk) {
     const int lo = L.block_lo(blk), hi = L.block_lo(blk + 1);
     auto row = [&](int i) {
@@ -251,6 +255,7 @@ void Multigrid::gauss_seidel(Level& L, bool forward) {
     } else {
       for (int i = hi - 1; i >= lo; --i) row(i);
     }
+  }
   }
 }
 
@@ -343,8 +348,9 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
   Level& L0 = levels_[0];
   double rho_old = 1.0;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
-    L0.b = r;
+    L0.b.swap(r);  // the cycle reads the finest right-hand side, r, without a copy
     vcycle(0);
+    L0.b.swap(r);
     const std::vector<double>& w = L0.x;
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;

@@ -183,16 +183,21 @@ TEST(LinearSolvers, ConjugateGradientsAndBiCgStabSolveAPoissonProblem) {
   for (std::size_t c = 0; c < x.size(); ++c) ASSERT_NEAR(x[c], exact[c], 1e-10);
 }
 
-TEST(LinearSolvers, MultigridResultDoesNotDependOnTheThreadCount) {
+TEST(LinearSolvers, BlockParallelSolversDoNotDependOnTheThreadCount) {
+  // 69 120 cells: two Gauss-Seidel blocks on the multigrid's two finest levels, and two DILU
+  // blocks in the momentum solver. Each solver converges to the exact solution, and its
+  // result is the same bit for bit on one and two threads.
   mesh::BoxSpec box;
-  box.points = {33, 25, 17};  // 12 288 cells: several parallel blocks on the finest levels
+  box.points = {49, 41, 37};
   box.clustering = {2.0, 0.0, 1.0};
   for (auto& f : box.faces) f = {Boundary::Wall, ""};
   box.faces[0] = {Boundary::Outlet, ""};
   const FvMesh m(mesh::box_grid(box));
+  ASSERT_EQ(m.cells(), 69120u);
   LduMatrix A;
   A.owner = &m.owner;
   A.neighbour = &m.neighbour;
+  A.cell_faces = &m.cell_faces;
   A.resize(m.cells(), m.faces());
   for (std::size_t f = 0; f < m.faces(); ++f) {
     const double k = m.area[f].norm();
@@ -201,18 +206,37 @@ TEST(LinearSolvers, MultigridResultDoesNotDependOnTheThreadCount) {
     A.diag[static_cast<std::size_t>(m.neighbour[f])] += k;
   }
   A.diag[0] *= 2.0;
-  std::vector<double> b(m.cells());
-  for (std::size_t c = 0; c < m.cells(); ++c) b[c] = std::cos(2.0 * m.centre[c].x()) * m.volume[c];
-  std::vector<std::vector<double>> results;
+  // A convection-like non-symmetric matrix for BiCGStab: upwind in x, plus a time term.
+  LduMatrix M = A;
+  for (std::size_t f = 0; f < m.faces(); ++f) {
+    const double flux = 0.5 * m.area[f].x();
+    M.upper[f] += std::min(flux, 0.0);
+    M.lower[f] -= std::max(flux, 0.0);
+    M.diag[static_cast<std::size_t>(m.owner[f])] += std::max(flux, 0.0);
+    M.diag[static_cast<std::size_t>(m.neighbour[f])] -= std::min(flux, 0.0);
+  }
+  for (std::size_t c = 0; c < m.cells(); ++c) M.diag[c] += m.volume[c] * 1e3;
+  std::vector<double> exact(m.cells()), b, bm;
+  for (std::size_t c = 0; c < m.cells(); ++c) exact[c] = std::cos(2.0 * m.centre[c].x()) + m.centre[c].y() * m.centre[c].z();
+  A.multiply(exact, b);
+  M.multiply(exact, bm);
+  std::vector<std::vector<double>> pressure, momentum;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    std::vector<double> x(m.cells(), 0.0);
+    std::vector<double> x(m.cells(), 0.0), y(m.cells(), 0.0);
     Multigrid mg;
-    EXPECT_TRUE(mg.solve(A, x, b, {1e-12, 0.0, 500}).converged);
-    results.push_back(x);
+    EXPECT_TRUE(mg.solve(A, x, b, {1e-13, 0.0, 500}).converged);
+    EXPECT_TRUE(solve_bicgstab_dilu(M, y, bm, {1e-13, 0.0, 500}).converged);
+    pressure.push_back(x);
+    momentum.push_back(y);
   }
   omp_set_num_threads(1);
-  EXPECT_EQ(results[0], results[1]);
+  EXPECT_EQ(pressure[0], pressure[1]);
+  EXPECT_EQ(momentum[0], momentum[1]);
+  for (std::size_t c = 0; c < m.cells(); ++c) {
+    ASSERT_NEAR(pressure[0][c], exact[c], 1e-8) << "cell " << c;
+    ASSERT_NEAR(momentum[0][c], exact[c], 1e-8) << "cell " << c;
+  }
 }
 
 TEST(FvMesh, CellGathersSumExactlyAsTheFaceLoop) {
@@ -260,11 +284,11 @@ TEST(FvMesh, CellGathersSumExactlyAsTheFaceLoop) {
 }
 
 TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
-  // A cavity on a skewed two-block grid above the parallel threshold (19 200 cells), moved
-  // every step, with an outlet (the fixed-pressure terms): PISO and SIMPLE give the same
-  // fields bit for bit on 1 and 2 threads.
+  // A cavity on a skewed two-block grid of 67 200 cells (two blocks of the block-parallel
+  // momentum assembly and DILU), moved every step, with an outlet (the fixed-pressure
+  // terms): PISO and SIMPLE give the same fields bit for bit on 1 and 2 threads.
   mesh::BoxSpec box;
-  box.points = {33, 31, 21};
+  box.points = {49, 41, 36};
   box.blocks = {2, 1, 1};
   box.skew_degrees = 15.0;
   for (auto& f : box.faces) f = {Boundary::Wall, ""};
@@ -287,7 +311,7 @@ TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
       s.threads = threads;
       s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
       FlowSolver f(reference, s);
-      ASSERT_GE(f.mesh().cells(), kParallelCells);
+      ASSERT_GE(f.mesh().cells(), 2 * kBlockCells);
       for (int n = 1; n <= 2; ++n) {
         const mesh::Grid g = grid_at(n);
         f.step(0.02, &g);

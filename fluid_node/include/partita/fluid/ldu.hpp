@@ -31,6 +31,19 @@ struct CellFaces {
 // Loops over fewer cells run on one thread (waking threads costs more than the work).
 constexpr std::size_t kParallelCells = 16384;
 
+// Fixed contiguous blocks of cells for block-parallel loops: an even number of blocks (so
+// that two threads share them equally) of at least min_cells each, by the cell count only,
+// so that what each block computes does not depend on the number of threads.
+struct CellBlocks {
+  std::size_t count = 1, cells = 0;
+  CellBlocks(std::size_t n, std::size_t min_cells) : count(std::max<std::size_t>(1, n / min_cells)), cells(n) {
+    if (count > 1) count -= count % 2;
+  }
+  std::size_t lo(std::size_t b) const { return b * cells / count; }
+  std::size_t hi(std::size_t b) const { return (b + 1) * cells / count; }
+};
+constexpr std::size_t kBlockCells = 32768;
+
 // Sum of term(0 .. n-1) over fixed chunks, added in chunk order: the same for any number
 // of threads.
 template <typename Term>
