@@ -432,6 +432,7 @@ void FlowSolver::assemble_pressure_matrix(const std::vector<double>& rA, const s
   L.owner = &mesh_.owner;
   L.neighbour = &mesh_.neighbour;
   L.cell_faces = &mesh_.cell_faces;
+  L.symmetric = true;
   L.resize(N, F);
   auto& coef = work_.coef;
   auto& bcoef = work_.bcoef;

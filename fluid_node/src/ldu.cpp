@@ -23,11 +23,12 @@ void LduMatrix::multiply(const std::vector<double>& x, std::vector<double>& y) c
   y.resize(diag.size());
   if (cell_faces) {
     const std::size_t N = diag.size();
+    const std::vector<double>& low = symmetric ? upper : lower;  // one array less to read
 #pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
       double s = diag[c] * x[c];
       cell_faces->for_faces(
-          c, [&](std::size_t f) { s += lower[f] * x[static_cast<std::size_t>(o[f])]; },
+          c, [&](std::size_t f) { s += low[f] * x[static_cast<std::size_t>(o[f])]; },
           [&](std::size_t f) { s += upper[f] * x[static_cast<std::size_t>(n[f])]; });
       y[c] = s;
     }
@@ -38,6 +39,26 @@ void LduMatrix::multiply(const std::vector<double>& x, std::vector<double>& y) c
     y[static_cast<std::size_t>(o[f])] += upper[f] * x[static_cast<std::size_t>(n[f])];
     y[static_cast<std::size_t>(n[f])] += lower[f] * x[static_cast<std::size_t>(o[f])];
   }
+}
+
+double LduMatrix::multiply_dot(const std::vector<double>& x, std::vector<double>& y, const std::vector<double>& z) const {
+  if (!cell_faces) {
+    multiply(x, y);
+    return dot(z, y);
+  }
+  const auto& o = *owner;
+  const auto& n = *neighbour;
+  const std::vector<double>& low = symmetric ? upper : lower;
+  y.resize(diag.size());
+  // Each chunk's cells as in multiply, and their terms of z . y as in chunked_sum.
+  return chunked_sum(diag.size(), [&](std::size_t c) {
+    double s = diag[c] * x[c];
+    cell_faces->for_faces(
+        c, [&](std::size_t f) { s += low[f] * x[static_cast<std::size_t>(o[f])]; },
+        [&](std::size_t f) { s += upper[f] * x[static_cast<std::size_t>(n[f])]; });
+    y[c] = s;
+    return z[c] * s;
+  });
 }
 
 void LduMatrix::residual(const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) const {
@@ -171,14 +192,14 @@ SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std:
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
     for_cells(N, [&](std::size_t i) { p[i] = w[i] + beta * p[i]; });
-    A.multiply(p, q);
-    const double alpha = rho / dot(p, q);
-    for_cells(N, [&](std::size_t i) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
-    });
+    const double alpha = rho / A.multiply_dot(p, q, p);
+    // The update and |r| in one pass (the same sums as sum_abs).
+    res.final_residual = chunked_sum(N, [&](std::size_t i) {
+                           x[i] += alpha * p[i];
+                           r[i] -= alpha * q[i];
+                           return std::abs(r[i]);
+                         }) / scale;
     rho_old = rho;
-    res.final_residual = sum_abs(r) / scale;
     if (res.final_residual < c.tolerance || res.final_residual < c.relative * res.initial_residual) {
       res.converged = true;
       return res;
@@ -220,8 +241,7 @@ SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, cons
     rho = rho_new;
     for_cells(N, [&](std::size_t i) { p[i] = r[i] + beta * (p[i] - omega * v[i]); });
     precondition(A, B, rD, p, y);
-    A.multiply(y, v);
-    alpha = rho / dot(r0, v);
+    alpha = rho / A.multiply_dot(y, v, r0);
     for_cells(N, [&](std::size_t i) { s[i] = r[i] - alpha * v[i]; });
     if (sum_abs(s) / scale < c.tolerance) {
       for_cells(N, [&](std::size_t i) { x[i] += alpha * y[i]; });

@@ -356,15 +356,14 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
 #pragma omp parallel for schedule(static) if (N >= kParallelRows)
     for (std::size_t i = 0; i < N; ++i) p[i] = w[i] + beta * p[i];
-    A.multiply(p, q);
-    const double alpha = rho / dot(p, q);
-#pragma omp parallel for schedule(static) if (N >= kParallelRows)
-    for (std::size_t i = 0; i < N; ++i) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
-    }
+    const double alpha = rho / A.multiply_dot(p, q, p);
+    // The update and |r| in one pass (the same sums as sum_abs).
+    res.final_residual = chunked_sum(N, [&](std::size_t i) {
+                           x[i] += alpha * p[i];
+                           r[i] -= alpha * q[i];
+                           return std::abs(r[i]);
+                         }) / scale;
     rho_old = rho;
-    res.final_residual = sum_abs(r) / scale;
     if (res.final_residual < c.tolerance || res.final_residual < c.relative * res.initial_residual) {
       res.converged = true;
       return res;

@@ -46,9 +46,9 @@ constexpr std::size_t kBlockCells = 32768;
 
 // Sum of term(0 .. n-1) over fixed chunks, added in chunk order: the same for any number
 // of threads.
+constexpr std::size_t kChunk = 4096;
 template <typename Term>
 double chunked_sum(std::size_t n, Term term) {
-  constexpr std::size_t kChunk = 4096;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<double> part(chunks, 0.0);
 #pragma omp parallel for schedule(static) if (n >= kParallelCells)
@@ -74,9 +74,12 @@ struct LduMatrix {
   const std::vector<int>* neighbour = nullptr;
   const CellFaces* cell_faces = nullptr;        // if given, multiply runs cell-parallel and DILU block-parallel
   std::vector<double> diag, upper, lower;       // A[o][n] = upper[f], A[n][o] = lower[f]
+  bool symmetric = false;                       // lower == upper: products read upper only
   void resize(std::size_t cells, std::size_t faces);
   void zero();
   void multiply(const std::vector<double>& x, std::vector<double>& y) const;
+  // y = A x, returning z . y summed as dot(z, y) (in the same pass over y).
+  double multiply_dot(const std::vector<double>& x, std::vector<double>& y, const std::vector<double>& z) const;
   // b - A x
   void residual(const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) const;
 };
