@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace partita::fluid {
 namespace {
@@ -137,21 +139,19 @@ Multigrid::Level Multigrid::coarse_pattern(Level& F, const std::vector<int>& gro
 
 // Coarse coefficients: sums of the fine ones (diagonal, and connections inside a group).
 void Multigrid::scatter_values(const Level& F, const std::vector<int>& group, Level& C) {
-  sum_val_.assign(C.val.size(), 0.0);
-  sum_diag_.assign(C.diag.size(), 0.0);
+  std::fill(C.val.begin(), C.val.end(), 0.0);
+  std::fill(C.diag.begin(), C.diag.end(), 0.0);
   for (int i = 0; i < F.n; ++i) {
-    sum_diag_[u(group[u(i)])] += F.diag[u(i)];
+    C.diag[u(group[u(i)])] += F.diag[u(i)];
     F.for_entries(i, [&](int k) {
       const int t = F.to_coarse[u(k)];
       if (t < 0) {
-        sum_diag_[u(-1 - t)] += F.val[u(k)];
+        C.diag[u(-1 - t)] += F.val[u(k)];
       } else {
-        sum_val_[u(t)] += F.val[u(k)];
+        C.val[u(t)] += F.val[u(k)];
       }
     });
   }
-  std::copy(sum_val_.begin(), sum_val_.end(), C.val.begin());
-  std::copy(sum_diag_.begin(), sum_diag_.end(), C.diag.begin());
 }
 
 void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
@@ -160,6 +160,9 @@ void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
   faces_ = A.upper.size();
   const auto& o = *A.owner;
   const auto& nb = *A.neighbour;
+  // The forward sweep from zero reads lower entries only: that needs owner < neighbour.
+  for (std::size_t f = 0; f < faces_; ++f)
+    if (o[f] >= nb[f]) throw std::invalid_argument("multigrid: face " + std::to_string(f) + " has owner >= neighbour");
   // Level 0: a face is a lower entry of its neighbour's row and an upper entry of its
   // owner's; with faces sorted by owner, each row's lower columns come out ascending.
   Level L0;
@@ -220,7 +223,7 @@ void Multigrid::build(const LduMatrix& A, const std::vector<double>* weights) {
 
 void Multigrid::update_values(const LduMatrix& A) {
   Level& L0 = levels_[0];
-  L0.diag.assign(A.diag.begin(), A.diag.end());
+  L0.diag = A.diag;
   for (std::size_t f = 0; f < faces_; ++f) {
     L0.val[u(face_upper_[f])] = A.upper[f];
     L0.val[u(face_lower_[f])] = A.lower[f];
@@ -312,7 +315,7 @@ void Multigrid::vcycle(std::size_t l) {
     C.b[u(I)] = s;
   }
   vcycle(l + 1);
-  const auto scale = kCorrectionScale;
+  const double scale = kCorrectionScale;
 #pragma omp parallel for schedule(static) if (L.n >= kParallelRows)
   for (int i = 0; i < L.n; ++i) L.x[u(i)] += scale * C.x[u(L.group[u(i)])];
   gauss_seidel(L, false);

@@ -54,7 +54,7 @@ struct FlowSettings {
   int non_orthogonal_correctors = 0;   // extra pressure solves per corrector
   SolverControl momentum_solver{1e-12, 0.01, 200};
   PressureSolver pressure_method = PressureSolver::Multigrid;
-  int threads = 1;  // OpenMP threads of the pressure solver and the cell and face loops; results do not depend on it
+  int threads = 1;  // OpenMP threads of the linear solvers, the momentum assembly and the cell and face loops; results do not depend on it
   SolverControl pressure_solver{1e-10, 0.01, 2000};  // the last PISO corrector ignores `relative`
   // By patch name, or by kind ("far-field", "inlet", ...) for every patch of that kind
   // without an entry of its own.

@@ -74,7 +74,9 @@ struct LduMatrix {
   const std::vector<int>* neighbour = nullptr;
   const CellFaces* cell_faces = nullptr;        // if given, multiply runs cell-parallel and DILU block-parallel
   std::vector<double> diag, upper, lower;       // A[o][n] = upper[f], A[n][o] = lower[f]
-  bool symmetric = false;                       // lower == upper: products read upper only
+  // lower == upper (the caller fills both): the cell-parallel products read upper only;
+  // the factorizations and the multigrid still read both.
+  bool symmetric = false;
   void resize(std::size_t cells, std::size_t faces);
   void zero();
   void multiply(const std::vector<double>& x, std::vector<double>& y) const;

@@ -48,7 +48,7 @@ class Multigrid {
   void build(const LduMatrix& A, const std::vector<double>* weights);
   static Level coarse_pattern(Level& fine, const std::vector<int>& group, int coarse_cells);
   static void index_level(Level& L);
-  void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
+  static void scatter_values(const Level& fine, const std::vector<int>& group, Level& coarse);
   void update_values(const LduMatrix& A);
   void vcycle(std::size_t level);
   static void gauss_seidel(Level& L, bool forward);
@@ -59,7 +59,6 @@ class Multigrid {
   std::vector<int> face_upper_, face_lower_;  // LDU face -> CSR entry of level 0
   std::size_t cells_ = 0, faces_ = 0;
   std::vector<double> r_, p_, q_, Ax_, ones_, Am_;  // Krylov work vectors, kept between solves
-  std::vector<double> sum_val_, sum_diag_;          // coarse coefficients summed in double
 };
 
 }  // namespace partita::fluid
