@@ -170,25 +170,21 @@ SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::v
 }
 }  // namespace
 
-SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
+SolveResult conjugate_gradients(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
+                                const Preconditioner& precondition) {
   const std::size_t N = x.size();
-  thread_local std::vector<double> tl_r, tl_w, tl_p, tl_q;
+  thread_local std::vector<double> tl_r, tl_p, tl_q;
   auto& r = tl_r;
-  auto& w = tl_w;
   auto& p = tl_p;
   auto& q = tl_q;
-  w.resize(N);
   p.assign(N, 0.0);
   q.resize(N);
   double scale = 1;
   SolveResult res = start(A, x, b, r, scale);
   if (res.initial_residual < c.tolerance) return res.converged = true, res;
-  // DIC over the whole matrix, as icoFoam's serial PCG, so that iteration counts compare.
-  const Blocks B = blocks_for(A, false);
-  const auto& rD = incomplete_diagonal(A, B);
   double rho_old = 1.0;
   for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
-    precondition(A, B, rD, r, w);
+    const std::vector<double>& w = precondition(r);
     const double rho = dot(w, r);
     const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
     for_cells(N, [&](std::size_t i) { p[i] = w[i] + beta * p[i]; });
@@ -207,6 +203,21 @@ SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std:
   }
   res.iterations = c.max_iterations;
   return res;
+}
+
+SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c) {
+  // DIC over the whole matrix, as icoFoam's serial PCG, so that iteration counts compare;
+  // factored at the first iteration (not at all if x already solves the system).
+  const Blocks B = blocks_for(A, false);
+  const std::vector<double>* rD = nullptr;
+  thread_local std::vector<double> tl_w;
+  auto& w = tl_w;
+  w.resize(x.size());
+  return conjugate_gradients(A, x, b, c, [&](std::vector<double>& r) -> const std::vector<double>& {
+    if (!rD) rD = &incomplete_diagonal(A, B);
+    precondition(A, B, *rD, r, w);
+    return w;
+  });
 }
 
 SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b,

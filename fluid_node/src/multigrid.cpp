@@ -327,53 +327,13 @@ SolveResult Multigrid::solve(const LduMatrix& A, std::vector<double>& x, const s
     build(A, weights);
   else if (!same_values)
     update_values(A);
-  const std::size_t N = x.size();
-  auto& r = r_;
-  auto& p = p_;
-  auto& q = q_;
-  auto& Ax = Ax_;
-  r.resize(N);
-  p.assign(N, 0.0);
-  q.resize(N);
-  A.multiply(x, Ax);
-#pragma omp parallel for schedule(static) if (N >= kParallelRows)
-  for (std::size_t i = 0; i < N; ++i) r[i] = b[i] - Ax[i];
-  // Normalization as the other solvers (ldu.cpp).
-  const double mean = chunked_sum(N, [&](std::size_t i) { return x[i]; }) / static_cast<double>(N);
-  auto& ones = ones_;
-  auto& Am = Am_;
-  ones.assign(N, mean);
-  A.multiply(ones, Am);
-  const double scale = 1e-20 + chunked_sum(N, [&](std::size_t i) { return std::abs(Ax[i] - Am[i]) + std::abs(b[i] - Am[i]); });
-  SolveResult res;
-  res.initial_residual = res.final_residual = sum_abs(r) / scale;
-  if (res.initial_residual < c.tolerance) return res.converged = true, res;
   Level& L0 = levels_[0];
-  double rho_old = 1.0;
-  for (res.iterations = 1; res.iterations <= c.max_iterations; ++res.iterations) {
+  return conjugate_gradients(A, x, b, c, [&](std::vector<double>& r) -> const std::vector<double>& {
     L0.b.swap(r);  // the cycle reads the finest right-hand side, r, without a copy
     vcycle(0);
     L0.b.swap(r);
-    const std::vector<double>& w = L0.x;
-    const double rho = dot(w, r);
-    const double beta = res.iterations == 1 ? 0.0 : rho / rho_old;
-#pragma omp parallel for schedule(static) if (N >= kParallelRows)
-    for (std::size_t i = 0; i < N; ++i) p[i] = w[i] + beta * p[i];
-    const double alpha = rho / A.multiply_dot(p, q, p);
-    // The update and |r| in one pass (the same sums as sum_abs).
-    res.final_residual = chunked_sum(N, [&](std::size_t i) {
-                           x[i] += alpha * p[i];
-                           r[i] -= alpha * q[i];
-                           return std::abs(r[i]);
-                         }) / scale;
-    rho_old = rho;
-    if (res.final_residual < c.tolerance || res.final_residual < c.relative * res.initial_residual) {
-      res.converged = true;
-      return res;
-    }
-  }
-  res.iterations = c.max_iterations;
-  return res;
+    return L0.x;
+  });
 }
 
 }  // namespace partita::fluid

@@ -5,6 +5,7 @@
 // pressure equation, BiCGStab with diagonal-based incomplete LU (DILU) for momentum.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,11 @@ struct SolverControl {
 
 // Normalization: sum |b - Ax| / (sum |Ax - A xavg| + |b - A xavg| + tiny), the OpenFOAM
 // convention, so that tolerances mean the same on any grid.
+// Conjugate gradients for a symmetric A with a preconditioner: precondition(r) returns
+// M^-1 r (it may lend r's storage out while it runs, but leaves r as it found it).
+using Preconditioner = std::function<const std::vector<double>&(std::vector<double>& r)>;
+SolveResult conjugate_gradients(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c,
+                                const Preconditioner& precondition);
 SolveResult solve_pcg_dic(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b, const SolverControl& c);
 SolveResult solve_bicgstab_dilu(const LduMatrix& A, std::vector<double>& x, const std::vector<double>& b,
                                 const SolverControl& c);

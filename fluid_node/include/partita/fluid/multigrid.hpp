@@ -58,7 +58,6 @@ class Multigrid {
   std::vector<Level> levels_;
   std::vector<int> face_upper_, face_lower_;  // LDU face -> CSR entry of level 0
   std::size_t cells_ = 0, faces_ = 0;
-  std::vector<double> r_, p_, q_, Ax_, ones_, Am_;  // Krylov work vectors, kept between solves
 };
 
 }  // namespace partita::fluid
