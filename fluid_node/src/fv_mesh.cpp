@@ -185,18 +185,10 @@ FvMesh::FvMesh(const mesh::Grid& g) {
 
 void FvMesh::build_cell_faces(std::size_t N) {
   CellFaces& cf = cell_faces;
-  auto csr = [N](const std::vector<int>& of, std::vector<int>& start, std::vector<int>& list) {
-    start.assign(N + 1, 0);
-    for (const int c : of) ++start[static_cast<std::size_t>(c) + 1];
-    for (std::size_t c = 0; c < N; ++c) start[c + 1] += start[c];
-    list.assign(of.size(), 0);
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (std::size_t f = 0; f < of.size(); ++f) list[static_cast<std::size_t>(fill[static_cast<std::size_t>(of[f])]++)] = static_cast<int>(f);
-  };
-  csr(neighbour, cf.neighboured_start, cf.neighboured);
-  csr(boundary_owner, cf.boundary_start, cf.boundary);
+  group_by_key(neighbour, N, cf.neighboured_start, cf.neighboured);
+  group_by_key(boundary_owner, N, cf.boundary_start, cf.boundary);
   std::vector<int> owned_list;
-  csr(owner, cf.owned_start, owned_list);
+  group_by_key(owner, N, cf.owned_start, owned_list);
   for (std::size_t k = 0; k < owned_list.size(); ++k)  // faces sorted by owner: owned faces are contiguous
     if (owned_list[k] != static_cast<int>(k)) throw std::logic_error("FvMesh: faces not sorted by owner");
   for (std::size_t f = 0; f < owner.size(); ++f)  // and owner < neighbour, so a cell's neighboured faces come first

@@ -79,12 +79,7 @@ void Multigrid::index_level(Level& L) {
   }
   if (L.group.empty()) return;
   const int ng = 1 + *std::max_element(L.group.begin(), L.group.end());
-  L.members_start.assign(u(ng) + 1, 0);
-  for (const int g : L.group) ++L.members_start[u(g) + 1];
-  std::partial_sum(L.members_start.begin(), L.members_start.end(), L.members_start.begin());
-  L.members.assign(L.group.size(), 0);
-  std::vector<int> fill(L.members_start.begin(), L.members_start.end() - 1);
-  for (int i = 0; i < L.n; ++i) L.members[u(fill[u(L.group[u(i)])]++)] = i;
+  group_by_key(L.group, u(ng), L.members_start, L.members);
 }
 
 // The coarse level's pattern for `group` (ng coarse cells), and F.to_coarse.

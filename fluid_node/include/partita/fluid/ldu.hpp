@@ -11,6 +11,17 @@
 
 namespace partita::fluid {
 
+// Items 0 .. key.size()-1 grouped by key (each in [0, groups)): group g holds
+// items[start[g] .. start[g+1]), in ascending order.
+inline void group_by_key(const std::vector<int>& key, std::size_t groups, std::vector<int>& start, std::vector<int>& items) {
+  start.assign(groups + 1, 0);
+  for (const int g : key) ++start[static_cast<std::size_t>(g) + 1];
+  for (std::size_t g = 0; g < groups; ++g) start[g + 1] += start[g];
+  items.assign(key.size(), 0);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < key.size(); ++i) items[static_cast<std::size_t>(fill[static_cast<std::size_t>(key[i])]++)] = static_cast<int>(i);
+}
+
 // Faces by cell, for loops over cells that gather what a loop over faces scatters. With
 // faces sorted by owner, a cell's faces in ascending order are those it neighbours (all of
 // lower owners), then the ones it owns (contiguous); a gather in that order adds the same
