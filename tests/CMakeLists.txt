@@ -48,3 +48,9 @@ partita_python_test(test_cylinder verification)
 partita_python_test(test_agard integration)
 partita_python_test(test_case_derivation integration)
 set_tests_properties(test_cylinder PROPERTIES TIMEOUT 1500)
+
+# Compressible flow solver against exact and published solutions.
+add_executable(partita_compressible_verification fluid/test_compressible.cpp)
+target_link_libraries(partita_compressible_verification PRIVATE partita_fluid GTest::gtest_main)
+target_compile_options(partita_compressible_verification PRIVATE ${PARTITA_WARNINGS})
+gtest_discover_tests(partita_compressible_verification PROPERTIES LABELS "verification;compressible" TIMEOUT 900)

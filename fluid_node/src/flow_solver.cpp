@@ -8,13 +8,12 @@
 #include <stdexcept>
 
 #include "partita/coupling/state_io.hpp"
+#include "partita/fluid/discretization.hpp"
 
 namespace partita::fluid {
 namespace {
 using mesh::Boundary;
 constexpr double kTiny = 1e-300;
-
-double vanleer(double r) { return (r + std::abs(r)) / (1.0 + std::abs(r)); }
 
 void check_finite(double residual, const char* where) {
   if (!std::isfinite(residual))
@@ -155,21 +154,7 @@ void FlowSolver::update_boundary_values() {
 
 void FlowSolver::gradient(const std::vector<double>& phi, const std::vector<double>& boundary,
                           std::vector<Eigen::Vector3d>& g) const {
-  // Gauss: sum over the cell's faces of the interpolated value times the outward area.
-  const std::size_t N = mesh_.cells();
-  g.resize(N);
-  auto face_value = [&](std::size_t f) {
-    return mesh_.weight[f] * phi[static_cast<std::size_t>(mesh_.owner[f])] +
-           (1 - mesh_.weight[f]) * phi[static_cast<std::size_t>(mesh_.neighbour[f])];
-  };
-#pragma omp parallel for schedule(static) if (N >= kParallelCells)
-  for (std::size_t c = 0; c < N; ++c) {
-    Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    mesh_.cell_faces.for_faces(
-        c, [&](std::size_t f) { s -= face_value(f) * mesh_.area[f]; }, [&](std::size_t f) { s += face_value(f) * mesh_.area[f]; });
-    mesh_.cell_faces.for_boundary_faces(c, [&](std::size_t f) { s += boundary[f] * mesh_.boundary_area[f]; });
-    g[c] = s / mesh_.volume[c];
-  }
+  gauss_gradient(mesh_, phi, boundary, g);
 }
 
 void FlowSolver::move_grid(double dt, const mesh::Grid& grid) {
@@ -290,14 +275,10 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
         // Bounded second-order face value by a deferred correction on upwind.
         const bool from_owner = m > 0;
         const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
-        const double delta = u_[c][Dn] - u_[c][C];
-        if (std::abs(delta) > 1e-300) {
-          const Eigen::Vector3d dCD = from_owner ? d : Eigen::Vector3d(-d);
-          const double r = 2.0 * grad[c][C].dot(dCD) / delta - 1.0;
-          const double correction = 0.5 * vanleer(r) * delta;  // phi_f - phi_C
-          source_[c][o] -= m * correction;
-          source_[c][n] += m * correction;
-        }
+        const Eigen::Vector3d dCD = from_owner ? d : Eigen::Vector3d(-d);
+        const double correction = van_leer_correction(u_[c][C], u_[c][Dn], grad[c][C], dCD);  // phi_f - phi_C
+        source_[c][o] -= m * correction;
+        source_[c][n] += m * correction;
       }
     }
   };

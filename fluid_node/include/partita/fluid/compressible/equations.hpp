@@ -1,0 +1,99 @@
+#pragma once
+// The compressible solver's transport equations, each assembling its own matrix from the
+// shared discretization pieces (discretization.hpp) over one set of fields:
+//  - MomentumEquation: rho u with the mass fluxes, the Gauss pressure gradient, the full
+//    Newtonian stress (seed eqs 3-11 ... 3-13);
+//  - PressureCorrection: continuity with the density change rho' = psi p' convected in
+//    the mass flux (Shyy & Braaten 1988; METHOD.md §3), which corrects p, u, rho and the
+//    face mass fluxes;
+//  - EnergyEquation: total enthalpy H = h + |u|^2/2 with the pressure work, Fourier
+//    conduction and the viscous work (seed eq. 3-14).
+#include <array>
+#include <vector>
+
+#include "partita/fluid/compressible/gas_fields.hpp"
+#include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/ldu.hpp"
+
+namespace partita::fluid {
+
+// The levels an equation reads: the current iterate, the two before it in time, and the
+// previous outer iteration (under-relaxation, and the momentum interpolation's part of it).
+struct GasLevels {
+  GasFields& now;
+  const GasFields& old;
+  const GasFields& old2;
+  const GasFields& prev;
+  const GasBoundaryState& boundary;
+  const TimeDerivative& time;
+};
+
+class MomentumEquation {
+ public:
+  // Assembles a_P u_P - sum a_nb u_nb = b (one matrix for the three components) with the
+  // velocity under-relaxed by `relax` (1: none).
+  void assemble(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax);
+  // Solves with the current pressure gradient; returns the largest initial residual.
+  double solve(const FvMesh& mesh, const GasSettings& s, GasFields& now, const std::vector<double>& pb);
+  // HbyA = (b - sum a_nb u_nb) / a_P of the current velocity (no pressure gradient).
+  void update_hbya(const FvMesh& mesh, const GasFields& now);
+
+  const LduMatrix& matrix() const { return A_; }
+  const std::array<std::vector<double>, 3>& hbya() const { return hbya_; }
+  const std::vector<double>& rAU() const { return rAU_; }  // V / a_P
+  // The parts of a_P HbyA that hold the old time levels and the relaxation: coefficient
+  // times u^n, u^{n-1}, u^prev (the time-step-independent interpolation replaces them on
+  // the faces by the same coefficients times the old face fluxes).
+  const std::vector<double>& c_old() const { return c1_; }
+  const std::vector<double>& c_old2() const { return c2_; }
+  const std::vector<double>& c_relax() const { return cr_; }
+
+ private:
+  LduMatrix A_;
+  std::array<std::vector<double>, 3> source_, hbya_;
+  std::vector<double> rAU_, c1_, c2_, cr_, b_;
+  std::array<std::vector<Eigen::Vector3d>, 3> grad_;
+  std::vector<Eigen::Vector3d> gp_;
+  std::vector<double> mu_face_;
+};
+
+struct CorrectionResult {
+  double continuity = 0;  // sum |mass imbalance| / sum (rho J / dt + sum |m|) before the correction
+  int iterations = 0;
+};
+
+class PressureCorrection {
+ public:
+  // One correction: face fluxes from the momentum interpolation with the current p, the
+  // mass imbalance, the p' equation, and the corrected p (relaxed by `relax`), u, rho and
+  // face mass fluxes.
+  CorrectionResult correct(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, const MomentumEquation& momentum,
+                           double relax_pressure, double relax_velocity);
+
+ private:
+  LduMatrix L_;
+  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pcb_, pb_, grho_b_;
+  std::vector<Eigen::Vector3d> gp_, grho_, gpc_;
+  std::array<std::vector<double>, 3> rest_;
+};
+
+class EnergyEquation {
+ public:
+  // Assembles and solves for H (under-relaxed by `relax`), then T = (H - |u|^2/2) / c_p
+  // and rho = p / (R T). Throws naming the cell where T would not be positive.
+  double solve(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax);
+
+ private:
+  LduMatrix A_;
+  std::vector<double> source_, gamma_, mu_, K_, Kb_;
+  std::vector<Eigen::Vector3d> gH_, gK_;
+  std::array<std::vector<Eigen::Vector3d>, 3> gu_;
+};
+
+// Shared by the momentum and energy equations: the face viscosity mu(T_f) (empty when
+// inviscid) and the deviatoric stress tau = mu (grad u + grad u^T - 2/3 div u I) on face f
+// from the interpolated velocity gradients.
+void face_viscosity(const FvMesh& mesh, const GasSettings& s, const GasFields& q, std::vector<double>& mu);
+Eigen::Matrix3d face_stress(double mu, const Eigen::Matrix3d& grad_u);  // grad_u(i, j) = d u_i / d x_j
+
+}  // namespace partita::fluid

@@ -1,0 +1,27 @@
+#pragma once
+// Boundary conditions of the compressible solver: each outer iteration, every boundary
+// face's state (velocity, pressure, temperature, density, total enthalpy, mass flux) from
+// its condition and the current interior, and how the face enters the pressure
+// correction (FaceFlow).
+#include <string>
+#include <vector>
+
+#include "partita/fluid/compressible/gas_fields.hpp"
+#include "partita/fluid/fv_mesh.hpp"
+
+namespace partita::fluid {
+
+class GasBoundary {
+ public:
+  // Checks every patch has what its condition needs; errors name the patch.
+  GasBoundary(const FvMesh& mesh, const GasSettings& settings);
+  void update(const FvMesh& mesh, const GasFields& fields, GasBoundaryState& state) const;
+  GasCondition condition(std::size_t patch) const { return conditions_[patch]; }
+
+ private:
+  const GasSettings* settings_;
+  std::vector<GasCondition> conditions_;  // per patch, Default resolved
+  std::vector<GasPatchValue> values_;     // per patch
+};
+
+}  // namespace partita::fluid

@@ -1,0 +1,77 @@
+#pragma once
+// Pressure-based compressible flow at all speeds (seed §3 after Shyy & Braaten 1988;
+// METHOD.md §3): continuity, momentum and total-enthalpy energy of an ideal gas on
+// multi-block structured grids, cell-centred and collocated. Each time step (backward
+// Euler or BDF2) iterates momentum, pressure correction(s) and energy to convergence, so
+// the step is set by the physics, not by a Courant number; one outer iteration with
+// several correctors is PISO. The incompressible FlowSolver shares its mesh, gradients,
+// convection and diffusion pieces and linear solvers.
+#include <Eigen/Dense>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "partita/fluid/compressible/equations.hpp"
+#include "partita/fluid/compressible/gas_boundary.hpp"
+#include "partita/fluid/compressible/gas_fields.hpp"
+#include "partita/fluid/fv_mesh.hpp"
+#include "partita/mesh/grid.hpp"
+
+namespace partita::fluid {
+
+struct GasStepStats {
+  int iterations = 0;  // outer iterations
+  double momentum_residual = 0, energy_residual = 0, continuity = 0;  // of the last outer iteration, before its solves
+  int pressure_iterations = 0;  // linear-solver iterations over the step
+  double courant = 0, acoustic_courant = 0;  // largest cell (|u| dt / dx) and ((|u| + c) dt / dx)
+  std::size_t courant_cell = 0;
+  bool converged = false;
+};
+
+struct GasCellState {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double pressure = 0, temperature = 0;
+};
+
+class GasSolver {
+ public:
+  GasSolver(const mesh::Grid& grid, GasSettings settings);
+
+  void set_uniform(const Eigen::Vector3d& velocity, double pressure, double temperature);
+  // Initial state from a function of the cell centre (face fluxes interpolated from it).
+  void set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field);
+  GasStepStats step(double dt);
+  // Steady: no time derivative, SIMPLE with the settings' relaxation until the residuals
+  // fall below tolerance.
+  GasStepStats solve_steady(int max_iterations, double tolerance);
+
+  const FvMesh& mesh() const { return mesh_; }
+  const GasFields& fields() const { return now_; }
+  const GasSettings& settings() const { return settings_; }
+  double mach(std::size_t cell) const;
+  // Static pressure [Pa] at the faces of a patch, face order; the pressure and viscous
+  // force of the gas on it [N].
+  std::vector<double> patch_pressure(const std::string& patch) const;
+  Eigen::Vector3d patch_force(const std::string& patch) const;
+  // Largest cell Courant number: 0.5 dt sum_f |U_f| / V, with c |S| added when acoustic.
+  double courant_number(double dt, bool acoustic, std::size_t* where = nullptr) const;
+
+ private:
+  GasStepStats iterate(int max_outer, double tolerance, bool simple);
+  void refresh_boundary();
+  const Patch& patch(const std::string& name) const;
+
+  FvMesh mesh_;
+  GasSettings settings_;
+  GasBoundary boundary_;
+  GasBoundaryState bstate_;
+  GasFields now_, old_, old2_, prev_;
+  TimeDerivative time_;
+  MomentumEquation momentum_;
+  PressureCorrection pressure_;
+  EnergyEquation energy_;
+  std::size_t steps_ = 0;
+};
+
+}  // namespace partita::fluid

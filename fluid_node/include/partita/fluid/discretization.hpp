@@ -1,0 +1,60 @@
+#pragma once
+// Discretization pieces shared by every transport equation of both flow solvers (the
+// incompressible FlowSolver and the compressible GasSolver): the Gauss gradient, the
+// orthogonal part of a face's diffusion coefficient, the van Leer limited face value, and
+// the assembly of convection and diffusion of one cell-centred scalar into an LduMatrix.
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <vector>
+
+#include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/ldu.hpp"
+
+namespace partita::fluid {
+
+// Gauss gradient: the sum over a cell's faces of the linearly interpolated value times
+// the outward area, over the geometric volume (seed eq. 3-53's metric form).
+void gauss_gradient(const FvMesh& mesh, const std::vector<double>& phi, const std::vector<double>& boundary,
+                    std::vector<Eigen::Vector3d>& g);
+
+// |S|^2 / (S . d): the orthogonal part of the face's diffusion coefficient (METHOD.md §1;
+// the rest, S - k d, is the non-orthogonal part kept in the source).
+inline double orthogonal_coefficient(const Eigen::Vector3d& S, const Eigen::Vector3d& d) { return S.squaredNorm() / S.dot(d); }
+
+inline double van_leer(double r) { return (r + std::abs(r)) / (1.0 + std::abs(r)); }
+
+// phi_f - phi_C of the bounded second-order (van Leer TVD) face value, from the upwind
+// cell C, the downwind cell D and C's gradient; d_CD points from C to D. The ratio r is
+// the one for unstructured grids (Darwish & Moukalled 2003): r = 2 grad_C . d / (phi_D -
+// phi_C) - 1.
+inline double van_leer_correction(double phi_C, double phi_D, const Eigen::Vector3d& grad_C, const Eigen::Vector3d& d_CD) {
+  const double delta = phi_D - phi_C;
+  if (std::abs(delta) <= 1e-300) return 0.0;
+  const double r = 2.0 * grad_C.dot(d_CD) / delta - 1.0;
+  return 0.5 * van_leer(r) * delta;
+}
+
+// Convection by the face mass fluxes m (interior faces, owner to neighbour) and diffusion
+// with face coefficients gamma (none if empty) into A: upwind, and the orthogonal part of
+// the diffusion (seed eq. 3-57's a_nb). One matrix serves every component of a vector.
+void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
+                                     LduMatrix& A);
+// The deferred parts of the same terms for one scalar phi, into its source: the van Leer
+// face value minus the upwind one when `bounded`, and the non-orthogonal part of the
+// diffusion with the interpolated gradient. Boundary faces are the equation's business.
+void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
+                              const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, bool bounded,
+                              std::vector<double>& source);
+
+// Linear interpolation of a cell field to interior face f.
+inline double interpolate(const FvMesh& mesh, const std::vector<double>& q, std::size_t f) {
+  return mesh.weight[f] * q[static_cast<std::size_t>(mesh.owner[f])] +
+         (1 - mesh.weight[f]) * q[static_cast<std::size_t>(mesh.neighbour[f])];
+}
+inline Eigen::Vector3d interpolate(const FvMesh& mesh, const std::vector<Eigen::Vector3d>& q, std::size_t f) {
+  return mesh.weight[f] * q[static_cast<std::size_t>(mesh.owner[f])] +
+         (1 - mesh.weight[f]) * q[static_cast<std::size_t>(mesh.neighbour[f])];
+}
+
+}  // namespace partita::fluid

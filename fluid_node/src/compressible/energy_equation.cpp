@@ -1,0 +1,101 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "partita/fluid/compressible/equations.hpp"
+#include "partita/fluid/discretization.hpp"
+
+namespace partita::fluid {
+
+double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax) {
+  // Total enthalpy (seed eq. 3-14): d(rho H J)/dt - d(p J)/dt + sum m_f H_f
+  //   = div(k/c_p grad h) + div(tau . u), h = H - |u|^2/2,
+  // i.e. the conservation of the total energy rho E = rho H - p.
+  const std::size_t N = mesh.cells(), F = mesh.faces(), B = mesh.boundary_faces();
+  GasFields& now = q.now;
+  const GasBoundaryState& bs = q.boundary;
+  const double cp = s.gas.cp();
+  A_.owner = &mesh.owner;
+  A_.neighbour = &mesh.neighbour;
+  A_.cell_faces = &mesh.cell_faces;
+  A_.resize(N, F);
+  A_.zero();
+  face_viscosity(mesh, s, now, mu_);
+  gamma_.resize(mu_.size());
+  for (std::size_t f = 0; f < mu_.size(); ++f) gamma_[f] = mu_[f] / s.gas.prandtl;  // k / c_p
+  add_upwind_convection_diffusion(mesh, now.mflux, gamma_, A_);
+  gauss_gradient(mesh, now.H, bs.H, gH_);
+  source_.assign(N, 0.0);
+  add_deferred_corrections(mesh, now.mflux, gamma_, now.H, gH_, s.convection == Convection::VanLeer, source_);
+  K_.resize(N);
+  for (std::size_t c = 0; c < N; ++c) K_[c] = 0.5 * now.velocity(c).squaredNorm();
+  if (!s.inviscid) {
+    // The conduction of h, not H: minus the diffusion of the kinetic energy K; and the
+    // work of the viscous stress, (tau_f u_f) . S.
+    Kb_.resize(B);
+    for (std::size_t f = 0; f < B; ++f) Kb_[f] = 0.5 * (bs.u[0][f] * bs.u[0][f] + bs.u[1][f] * bs.u[1][f] + bs.u[2][f] * bs.u[2][f]);
+    gauss_gradient(mesh, K_, Kb_, gK_);
+    for (int c = 0; c < 3; ++c)
+      gauss_gradient(mesh, now.u[static_cast<std::size_t>(c)], bs.u[static_cast<std::size_t>(c)], gu_[static_cast<std::size_t>(c)]);
+    for (std::size_t f = 0; f < F; ++f) {
+      const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+      const Eigen::Vector3d& S = mesh.area[f];
+      const Eigen::Vector3d& d = mesh.delta[f];
+      const double k = orthogonal_coefficient(S, d);
+      const double conductionK = gamma_[f] * (k * (K_[n] - K_[o]) + (S - k * d).dot(interpolate(mesh, gK_, f)));
+      Eigen::Matrix3d G;
+      Eigen::Vector3d uf;
+      for (int c = 0; c < 3; ++c) {
+        G.row(c) = interpolate(mesh, gu_[static_cast<std::size_t>(c)], f).transpose();
+        uf(c) = interpolate(mesh, now.u[static_cast<std::size_t>(c)], f);
+      }
+      const double work = (face_stress(mu_[f], G) * uf).dot(S);
+      source_[o] += work - conductionK;
+      source_[n] -= work - conductionK;
+    }
+  }
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    const double m = now.bmflux[f];
+    A_.diag[P] += std::max(m, 0.0);
+    source_[P] -= std::min(m, 0.0) * bs.H[f];
+    if (bs.fixed_temperature[f] && !s.inviscid) {
+      const Eigen::Vector3d& S = mesh.boundary_area[f];
+      const double D = s.gas.viscosity(bs.T[f]) / s.gas.prandtl * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
+      A_.diag[P] += D;
+      source_[P] += D * (bs.H[f] - (Kb_[f] - K_[P]));
+    }
+  }
+  if (!q.time.steady) {
+    const double dt = q.time.dt;
+    for (std::size_t c = 0; c < N; ++c) {
+      const double V = mesh.volume[c];
+      A_.diag[c] += q.time.a0 * now.rho[c] * V / dt;
+      source_[c] -= (q.time.a1 * q.old.rho[c] * q.old.H[c] + q.time.a2 * q.old2.rho[c] * q.old2.H[c]) * V / dt;
+      source_[c] += (q.time.a0 * now.p[c] + q.time.a1 * q.old.p[c] + q.time.a2 * q.old2.p[c]) * V / dt;
+    }
+  }
+  if (relax < 1.0)
+    for (std::size_t c = 0; c < N; ++c) {
+      const double d0 = A_.diag[c];
+      A_.diag[c] = d0 / relax;
+      source_[c] += (1 - relax) / relax * d0 * now.H[c];
+    }
+  const auto r = solve_bicgstab_dilu(A_, now.H, source_, s.energy_solver);
+  if (!std::isfinite(r.final_residual))
+    throw std::runtime_error("compressible flow solver diverged (energy residual is not finite): reduce the time step");
+  for (std::size_t c = 0; c < N; ++c) {
+    const double T = (now.H[c] - K_[c]) / cp;
+    if (!(T > 0))
+      throw std::runtime_error(fmt::format("compressible flow solver: temperature {:g} K in {} (the step diverged: reduce the time "
+                                           "step or the relaxation factors)",
+                                           T, mesh.describe_cell(c)));
+    now.T[c] = T;
+    now.rho[c] = s.gas.density(now.p[c], T);
+  }
+  return r.initial_residual;
+}
+
+}  // namespace partita::fluid

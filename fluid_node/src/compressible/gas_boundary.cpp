@@ -1,0 +1,241 @@
+#include "partita/fluid/compressible/gas_boundary.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace partita::fluid {
+namespace {
+using mesh::Boundary;
+
+struct NamedCondition {
+  GasCondition condition;
+  const char* name;
+};
+constexpr NamedCondition kConditions[] = {
+    {GasCondition::Default, "default"},
+    {GasCondition::FarField, "far-field"},
+    {GasCondition::TotalInlet, "total-inlet"},
+    {GasCondition::SupersonicInlet, "supersonic-inlet"},
+    {GasCondition::VelocityInlet, "velocity-inlet"},
+    {GasCondition::StaticOutlet, "static-outlet"},
+    {GasCondition::SlipWall, "slip-wall"},
+    {GasCondition::AdiabaticWall, "adiabatic-wall"},
+    {GasCondition::IsothermalWall, "isothermal-wall"},
+};
+
+GasCondition resolve(Boundary kind, GasCondition given, bool inviscid, const std::string& patch) {
+  if (given != GasCondition::Default) {
+    if (inviscid && (given == GasCondition::AdiabaticWall || given == GasCondition::IsothermalWall))
+      return GasCondition::SlipWall;
+    return given;
+  }
+  switch (kind) {
+    case Boundary::Wall:
+    case Boundary::Lid:
+      return inviscid ? GasCondition::SlipWall : GasCondition::AdiabaticWall;
+    case Boundary::Slip:
+    case Boundary::Symmetry:
+      return GasCondition::SlipWall;
+    case Boundary::FarField:
+      return GasCondition::FarField;
+    case Boundary::Inlet:
+      return GasCondition::TotalInlet;
+    case Boundary::Outlet:
+      return GasCondition::StaticOutlet;
+    default:
+      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}': condition {} not supported", patch,
+                                           mesh::boundary_name(kind)));
+  }
+}
+
+bool needs_value(GasCondition c) { return c != GasCondition::SlipWall && c != GasCondition::AdiabaticWall; }
+}  // namespace
+
+const char* gas_condition_name(GasCondition c) {
+  for (const auto& n : kConditions)
+    if (n.condition == c) return n.name;
+  return "?";
+}
+
+GasCondition gas_condition_from_name(const std::string& name) {
+  std::string all;
+  for (const auto& n : kConditions) {
+    if (name == n.name) return n.condition;
+    all += (all.empty() ? "" : ", ") + std::string(n.name);
+  }
+  throw std::runtime_error(fmt::format("unknown compressible boundary condition '{}' (one of {})", name, all));
+}
+
+void GasFields::resize(std::size_t N, std::size_t F, std::size_t B) {
+  for (auto& c : u) c.assign(N, 0.0);
+  p.assign(N, 0.0);
+  T.assign(N, 0.0);
+  rho.assign(N, 0.0);
+  H.assign(N, 0.0);
+  mflux.assign(F, 0.0);
+  vflux.assign(F, 0.0);
+  bmflux.assign(B, 0.0);
+  bvflux.assign(B, 0.0);
+}
+
+void GasBoundaryState::resize(std::size_t B) {
+  flow.assign(B, FaceFlow::Closed);
+  no_slip.assign(B, 0);
+  fixed_temperature.assign(B, 0);
+  for (auto* v : {&p, &T, &rho, &H, &mflux, &dmflux_dp}) v->assign(B, 0.0);
+  for (auto& c : u) c.assign(B, 0.0);
+}
+
+GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : settings_(&settings) {
+  for (const auto& patch : mesh.patches) {
+    auto it = settings.patches.find(patch.name);
+    if (it == settings.patches.end()) it = settings.patches.find(mesh::boundary_name(patch.kind));
+    const bool given = it != settings.patches.end();
+    const GasPatchValue value = given ? it->second : GasPatchValue{};
+    const GasCondition c = resolve(patch.kind, value.condition, settings.inviscid, patch.name);
+    if (needs_value(c) && !given)
+      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}) needs its values", patch.name,
+                                           gas_condition_name(c)));
+    if (needs_value(c) && c != GasCondition::StaticOutlet && !(value.temperature > 0))
+      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}): temperature must be positive",
+                                           patch.name, gas_condition_name(c)));
+    if ((c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
+         c == GasCondition::StaticOutlet) &&
+        !(value.pressure > 0))
+      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}): pressure must be positive",
+                                           patch.name, gas_condition_name(c)));
+    conditions_.push_back(c);
+    values_.push_back(value);
+  }
+  for (const auto& [name, value] : settings.patches)
+    if (std::none_of(mesh.patches.begin(), mesh.patches.end(),
+                     [&](const Patch& p) { return p.name == name || name == mesh::boundary_name(p.kind); }))
+      throw std::runtime_error(fmt::format("compressible flow solver: no patch named '{}' (nor of that kind) in the grid", name));
+}
+
+void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryState& b) const {
+  const Gas& gas = settings_->gas;
+  const double g = gas.gamma, cp = gas.cp();
+  b.resize(mesh.boundary_faces());
+  for (std::size_t pi = 0; pi < mesh.patches.size(); ++pi) {
+    const Patch& patch = mesh.patches[pi];
+    const GasCondition condition = conditions_[pi];
+    const GasPatchValue& v = values_[pi];
+    for (std::size_t f = patch.start; f < patch.start + patch.size; ++f) {
+      const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+      const Eigen::Vector3d& S = mesh.boundary_area[f];
+      const Eigen::Vector3d n = S.normalized();
+      const Eigen::Vector3d uP = q.velocity(P);
+      // Start from the interior (zero gradient), then impose what the condition fixes.
+      Eigen::Vector3d ub = uP;
+      double pb = q.p[P], Tb = q.T[P];
+      FaceFlow flow = FaceFlow::Closed;
+      double dm_dp = 0.0;
+      switch (condition) {
+        case GasCondition::SlipWall:
+          ub = uP - uP.dot(n) * n;
+          break;
+        case GasCondition::AdiabaticWall:
+          ub = v.velocity - v.velocity.dot(n) * n;  // a lid slides along itself
+          b.no_slip[f] = 1;
+          break;
+        case GasCondition::IsothermalWall:
+          ub = v.velocity - v.velocity.dot(n) * n;
+          Tb = v.temperature;
+          b.no_slip[f] = 1;
+          b.fixed_temperature[f] = 1;
+          break;
+        case GasCondition::SupersonicInlet:
+          ub = v.velocity;
+          pb = v.pressure;
+          Tb = v.temperature;
+          flow = FaceFlow::Inflow;
+          break;
+        case GasCondition::VelocityInlet:
+          ub = v.velocity;
+          Tb = v.temperature;
+          flow = FaceFlow::Inflow;
+          dm_dp = gas.psi(Tb) * ub.dot(S);  // rho_b = p_P / (R T_b)
+          break;
+        case GasCondition::TotalInlet: {
+          // Isentropic expansion from the total state to the static pressure inside:
+          // (p0/p)^((g-1)/g) = 1 + (g-1)/2 M^2 = T0/T (subsonic inflow).
+          const Eigen::Vector3d dir = v.velocity.norm() > 0 ? Eigen::Vector3d(v.velocity.normalized()) : Eigen::Vector3d(-n);
+          auto mass_flux = [&](double p, Eigen::Vector3d* u_out, double* T_out) {
+            const double ratio = std::max(v.pressure / p, 1.0);
+            const double m2 = 2.0 / (g - 1.0) * (std::pow(ratio, (g - 1.0) / g) - 1.0);
+            const double T = v.temperature / (1.0 + 0.5 * (g - 1.0) * m2);
+            const Eigen::Vector3d u = std::sqrt(m2) * gas.sound_speed(T) * dir;
+            if (u_out) *u_out = u, *T_out = T;
+            return gas.density(p, T) * u.dot(S);
+          };
+          pb = std::min(q.p[P], v.pressure);
+          const double m = mass_flux(pb, &ub, &Tb);
+          const double h = 1e-6 * v.pressure;
+          dm_dp = (mass_flux(pb + h, nullptr, nullptr) - mass_flux(pb - h, nullptr, nullptr)) / (2 * h);
+          if (pb + h > v.pressure) dm_dp = (m - mass_flux(pb - h, nullptr, nullptr)) / h;
+          flow = FaceFlow::Inflow;
+          break;
+        }
+        case GasCondition::StaticOutlet: {
+          const double un = uP.dot(n);
+          if (un >= gas.sound_speed(q.T[P])) {
+            flow = FaceFlow::Extrapolated;
+          } else {
+            pb = v.pressure;
+            flow = FaceFlow::FixedPressure;
+            if (un < 0) Tb = v.temperature > 0 ? v.temperature : q.T[P];  // backflow
+          }
+          break;
+        }
+        case GasCondition::FarField: {
+          // Riemann invariants of the face-normal 1-D problem: R+ = u_n + 2c/(g-1) leaves,
+          // R- = u_n - 2c/(g-1) enters; at a supersonic face both come from one side.
+          const double cP = gas.sound_speed(q.T[P]), cI = gas.sound_speed(v.temperature);
+          const double unP = uP.dot(n), unI = v.velocity.dot(n);
+          if (unI <= -cI) {  // supersonic inflow: the free stream
+            ub = v.velocity;
+            pb = v.pressure;
+            Tb = v.temperature;
+            flow = FaceFlow::Inflow;
+          } else if (unP >= cP) {  // supersonic outflow: the interior
+            flow = FaceFlow::Extrapolated;
+          } else {
+            const double Rp = unP + 2 * cP / (g - 1), Rm = unI - 2 * cI / (g - 1);
+            const double un = 0.5 * (Rp + Rm), c = 0.25 * (g - 1) * (Rp - Rm);
+            const bool inflow = un < 0;
+            // Entropy p / rho^g and tangential velocity from the upstream side.
+            const double s = inflow ? v.pressure / std::pow(gas.density(v.pressure, v.temperature), g)
+                                    : q.p[P] / std::pow(q.rho[P], g);
+            const Eigen::Vector3d ut = inflow ? Eigen::Vector3d(v.velocity - unI * n) : Eigen::Vector3d(uP - unP * n);
+            const double rho = std::pow(c * c / (g * s), 1.0 / (g - 1));
+            pb = rho * c * c / g;
+            Tb = pb / (rho * gas.R);
+            ub = ut + un * n;
+            flow = inflow ? FaceFlow::Inflow : FaceFlow::FixedPressure;
+          }
+          break;
+        }
+        case GasCondition::Default:
+          break;
+      }
+      if (!(pb > 0) || !(Tb > 0))
+        throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' face next to {}: non-positive {} ({:g})",
+                                             patch.name, mesh.describe_cell(P), pb > 0 ? "temperature" : "pressure",
+                                             pb > 0 ? Tb : pb));
+      b.flow[f] = flow;
+      b.p[f] = pb;
+      b.T[f] = Tb;
+      b.rho[f] = gas.density(pb, Tb);
+      for (int c = 0; c < 3; ++c) b.u[c][f] = ub(c);
+      b.H[f] = cp * Tb + 0.5 * ub.squaredNorm();
+      b.mflux[f] = flow == FaceFlow::Inflow ? b.rho[f] * ub.dot(S) : 0.0;
+      b.dmflux_dp[f] = dm_dp;
+    }
+  }
+}
+
+}  // namespace partita::fluid

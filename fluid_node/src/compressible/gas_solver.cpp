@@ -1,0 +1,167 @@
+#include "partita/fluid/compressible/gas_solver.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "partita/fluid/discretization.hpp"
+
+namespace partita::fluid {
+
+GasSolver::GasSolver(const mesh::Grid& grid, GasSettings settings)
+    : mesh_(grid), settings_(std::move(settings)), boundary_(mesh_, settings_) {
+  settings_.gas.check();
+  if (settings_.threads < 1) throw std::runtime_error("compressible flow solver: threads must be at least 1");
+  if (settings_.outer_iterations < 1 || settings_.correctors < 1)
+    throw std::runtime_error("compressible flow solver: outer iterations and correctors must be at least 1");
+  if (settings_.convection != Convection::Upwind && settings_.convection != Convection::VanLeer)
+    throw std::runtime_error("compressible flow solver: convection must be upwind or van Leer");
+  now_.resize(mesh_.cells(), mesh_.faces(), mesh_.boundary_faces());
+  old_ = old2_ = prev_ = now_;
+}
+
+void GasSolver::set_uniform(const Eigen::Vector3d& v, double p, double T) {
+  set_state([&](const Eigen::Vector3d&) { return GasCellState{v, p, T}; });
+}
+
+void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field) {
+  const Gas& gas = settings_.gas;
+  for (std::size_t c = 0; c < mesh_.cells(); ++c) {
+    const GasCellState s = field(mesh_.centre[c]);
+    if (!(s.pressure > 0 && s.temperature > 0))
+      throw std::runtime_error(fmt::format("compressible flow solver: initial state in {}: pressure and temperature must be positive",
+                                           mesh_.describe_cell(c)));
+    for (int q = 0; q < 3; ++q) now_.u[static_cast<std::size_t>(q)][c] = s.velocity(q);
+    now_.p[c] = s.pressure;
+    now_.T[c] = s.temperature;
+    now_.rho[c] = gas.density(s.pressure, s.temperature);
+    now_.H[c] = gas.cp() * s.temperature + 0.5 * s.velocity.squaredNorm();
+  }
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+    const double w = mesh_.weight[f];
+    now_.vflux[f] = (w * now_.velocity(o) + (1 - w) * now_.velocity(n)).dot(mesh_.area[f]);
+    now_.mflux[f] = (now_.vflux[f] >= 0 ? now_.rho[o] : now_.rho[n]) * now_.vflux[f];
+  }
+  refresh_boundary();
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const bool closed = bstate_.flow[f] == FaceFlow::Closed;
+    now_.bvflux[f] = closed ? 0.0 : now_.velocity(P).dot(mesh_.boundary_area[f]);
+    now_.bmflux[f] = bstate_.flow[f] == FaceFlow::Inflow ? bstate_.mflux[f] : now_.rho[P] * now_.bvflux[f];
+  }
+  old_ = old2_ = prev_ = now_;
+  steps_ = 0;
+}
+
+void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, bstate_); }
+
+GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
+  // SIMPLE or PISO inside the step (seed Figure 3-3, eqs 3-68 ... 3-79): momentum with
+  // the current pressure, pressure correction(s) with the density change, energy; then
+  // again until the residuals fall below the tolerance.
+  const double au = simple ? settings_.relax_velocity : 1.0, ap = simple ? settings_.relax_pressure : 1.0,
+               ae = simple ? settings_.relax_energy : 1.0;
+  const GasLevels levels{now_, old_, old2_, prev_, bstate_, time_};
+  GasStepStats s;
+  for (s.iterations = 1; s.iterations <= max_outer; ++s.iterations) {
+    prev_ = now_;
+    refresh_boundary();
+    momentum_.assemble(mesh_, settings_, levels, au);
+    s.momentum_residual = momentum_.solve(mesh_, settings_, now_, bstate_.p);
+    for (int k = 0; k < settings_.correctors; ++k) {
+      momentum_.update_hbya(mesh_, now_);
+      const auto r = pressure_.correct(mesh_, settings_, levels, momentum_, ap, au);
+      if (k == 0) s.continuity = r.continuity;
+      s.pressure_iterations += r.iterations;
+      refresh_boundary();
+    }
+    s.energy_residual = energy_.solve(mesh_, settings_, levels, ae);
+    if (std::max({s.momentum_residual, s.energy_residual, s.continuity}) < tolerance) {
+      s.converged = true;
+      break;
+    }
+  }
+  s.iterations = std::min(s.iterations, max_outer);
+  refresh_boundary();
+  return s;
+}
+
+GasStepStats GasSolver::step(double dt) {
+  if (!(dt > 0)) throw std::runtime_error("compressible flow solver: time step must be positive");
+  omp_set_num_threads(settings_.threads);
+  std::swap(old2_, old_);
+  old_ = now_;
+  const bool bdf2 = settings_.time_scheme == TimeScheme::Bdf2 && steps_ > 0;
+  time_ = bdf2 ? TimeDerivative{false, dt, 1.5, -2.0, 0.5} : TimeDerivative{false, dt, 1.0, -1.0, 0.0};
+  if (!bdf2) old2_ = old_;
+  GasStepStats s = iterate(settings_.outer_iterations, settings_.outer_tolerance, settings_.outer_iterations > 1);
+  ++steps_;
+  s.courant = courant_number(dt, false, &s.courant_cell);
+  s.acoustic_courant = courant_number(dt, true);
+  return s;
+}
+
+GasStepStats GasSolver::solve_steady(int max_iterations, double tolerance) {
+  omp_set_num_threads(settings_.threads);
+  time_ = TimeDerivative{};
+  old_ = old2_ = now_;
+  return iterate(max_iterations, tolerance, true);
+}
+
+double GasSolver::mach(std::size_t c) const { return now_.velocity(c).norm() / settings_.gas.sound_speed(now_.T[c]); }
+
+double GasSolver::courant_number(double dt, bool acoustic, std::size_t* where) const {
+  std::vector<double> out(mesh_.cells(), 0.0);
+  auto add = [&](std::size_t c, double U, const Eigen::Vector3d& S) {
+    out[c] += std::abs(U) + (acoustic ? settings_.gas.sound_speed(now_.T[c]) * S.norm() : 0.0);
+  };
+  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    add(static_cast<std::size_t>(mesh_.owner[f]), now_.vflux[f], mesh_.area[f]);
+    add(static_cast<std::size_t>(mesh_.neighbour[f]), now_.vflux[f], mesh_.area[f]);
+  }
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+    add(static_cast<std::size_t>(mesh_.boundary_owner[f]), now_.bvflux[f], mesh_.boundary_area[f]);
+  double c = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double ci = 0.5 * out[i] * dt / mesh_.volume[i];
+    if (ci > c) {
+      c = ci;
+      if (where) *where = i;
+    }
+  }
+  return c;
+}
+
+const Patch& GasSolver::patch(const std::string& name) const {
+  const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
+  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("compressible flow solver: no patch '{}'", name));
+  return *it;
+}
+
+std::vector<double> GasSolver::patch_pressure(const std::string& name) const {
+  const Patch& p = patch(name);
+  return {bstate_.p.begin() + static_cast<std::ptrdiff_t>(p.start), bstate_.p.begin() + static_cast<std::ptrdiff_t>(p.start + p.size)};
+}
+
+Eigen::Vector3d GasSolver::patch_force(const std::string& name) const {
+  const Patch& p = patch(name);
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (std::size_t f = p.start; f < p.start + p.size; ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh_.boundary_area[f];
+    F += bstate_.p[f] * S;
+    if (bstate_.no_slip[f] && !settings_.inviscid) {
+      const double dn = (mesh_.boundary_centre[f] - mesh_.centre[P]).dot(S) / S.norm();
+      const Eigen::Vector3d du = now_.velocity(P) - Eigen::Vector3d(bstate_.u[0][f], bstate_.u[1][f], bstate_.u[2][f]);
+      const Eigen::Vector3d n = S.normalized();
+      F += settings_.gas.viscosity(bstate_.T[f]) * (du - du.dot(n) * n) / dn * S.norm();
+    }
+  }
+  return F;
+}
+
+}  // namespace partita::fluid

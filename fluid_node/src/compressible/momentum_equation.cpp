@@ -1,0 +1,122 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "partita/fluid/compressible/equations.hpp"
+#include "partita/fluid/discretization.hpp"
+
+namespace partita::fluid {
+
+void face_viscosity(const FvMesh& mesh, const GasSettings& s, const GasFields& q, std::vector<double>& mu) {
+  if (s.inviscid) {
+    mu.clear();
+    return;
+  }
+  mu.resize(mesh.faces());
+  for (std::size_t f = 0; f < mesh.faces(); ++f) mu[f] = s.gas.viscosity(interpolate(mesh, q.T, f));
+}
+
+Eigen::Matrix3d face_stress(double mu, const Eigen::Matrix3d& G) {
+  return mu * (G + G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity());
+}
+
+void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax) {
+  const std::size_t N = mesh.cells(), F = mesh.faces();
+  const GasFields& u = q.now;
+  A_.owner = &mesh.owner;
+  A_.neighbour = &mesh.neighbour;
+  A_.cell_faces = &mesh.cell_faces;
+  A_.resize(N, F);
+  A_.zero();
+  face_viscosity(mesh, s, u, mu_face_);
+  add_upwind_convection_diffusion(mesh, u.mflux, mu_face_, A_);
+  const bool bounded = s.convection == Convection::VanLeer;
+  for (int c = 0; c < 3; ++c) {
+    gauss_gradient(mesh, u.u[static_cast<std::size_t>(c)], q.boundary.u[static_cast<std::size_t>(c)], grad_[static_cast<std::size_t>(c)]);
+    source_[static_cast<std::size_t>(c)].assign(N, 0.0);
+    add_deferred_corrections(mesh, u.mflux, mu_face_, u.u[static_cast<std::size_t>(c)], grad_[static_cast<std::size_t>(c)], bounded,
+                             source_[static_cast<std::size_t>(c)]);
+  }
+  if (!s.inviscid) {
+    // The rest of the Newtonian stress, mu (grad u^T - 2/3 div u I) . S, explicit.
+    for (std::size_t f = 0; f < F; ++f) {
+      const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+      Eigen::Matrix3d G;
+      for (int c = 0; c < 3; ++c) G.row(c) = interpolate(mesh, grad_[static_cast<std::size_t>(c)], f).transpose();
+      const Eigen::Vector3d extra = mu_face_[f] * (G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity()) * mesh.area[f];
+      for (int c = 0; c < 3; ++c) {
+        source_[static_cast<std::size_t>(c)][o] += extra(c);
+        source_[static_cast<std::size_t>(c)][n] -= extra(c);
+      }
+    }
+  }
+  for (std::size_t f = 0; f < mesh.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    const double m = u.bmflux[f];
+    A_.diag[P] += std::max(m, 0.0);
+    for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] -= std::min(m, 0.0) * q.boundary.u[static_cast<std::size_t>(c)][f];
+    if (q.boundary.no_slip[f] && !s.inviscid) {
+      const Eigen::Vector3d& S = mesh.boundary_area[f];
+      const double D = s.gas.viscosity(q.boundary.T[f]) * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
+      A_.diag[P] += D;
+      for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += D * q.boundary.u[static_cast<std::size_t>(c)][f];
+    }
+  }
+  // Time derivative of rho J u (METHOD.md §1, eq. 3-57's rho J / dt), backward Euler or BDF2.
+  c1_.assign(N, 0.0);
+  c2_.assign(N, 0.0);
+  cr_.assign(N, 0.0);
+  if (!q.time.steady) {
+    const double dt = q.time.dt;
+    for (std::size_t c = 0; c < N; ++c) {
+      A_.diag[c] += q.time.a0 * u.rho[c] * mesh.volume[c] / dt;
+      c1_[c] = -q.time.a1 * q.old.rho[c] * mesh.volume[c] / dt;
+      c2_[c] = -q.time.a2 * q.old2.rho[c] * mesh.volume[c] / dt;
+      for (int k = 0; k < 3; ++k)
+        source_[static_cast<std::size_t>(k)][c] += c1_[c] * q.old.u[static_cast<std::size_t>(k)][c] + c2_[c] * q.old2.u[static_cast<std::size_t>(k)][c];
+    }
+  }
+  if (relax < 1.0)
+    for (std::size_t c = 0; c < N; ++c) {
+      const double d0 = A_.diag[c];
+      A_.diag[c] = d0 / relax;
+      cr_[c] = (1 - relax) * A_.diag[c];
+      for (int k = 0; k < 3; ++k) source_[static_cast<std::size_t>(k)][c] += cr_[c] * q.prev.u[static_cast<std::size_t>(k)][c];
+    }
+  rAU_.resize(N);
+  for (std::size_t c = 0; c < N; ++c) rAU_[c] = mesh.volume[c] / A_.diag[c];
+}
+
+double MomentumEquation::solve(const FvMesh& mesh, const GasSettings& s, GasFields& now, const std::vector<double>& pb) {
+  gauss_gradient(mesh, now.p, pb, gp_);
+  double residual = 0;
+  for (int c = 0; c < 3; ++c) {
+    b_.resize(mesh.cells());
+    for (std::size_t i = 0; i < b_.size(); ++i) b_[i] = source_[static_cast<std::size_t>(c)][i] - mesh.volume[i] * gp_[i](c);
+    const auto r = solve_bicgstab_dilu(A_, now.u[static_cast<std::size_t>(c)], b_, s.momentum_solver);
+    if (!std::isfinite(r.final_residual))
+      throw std::runtime_error("compressible flow solver diverged (momentum residual is not finite): reduce the time step");
+    residual = std::max(residual, r.initial_residual);
+  }
+  return residual;
+}
+
+void MomentumEquation::update_hbya(const FvMesh& mesh, const GasFields& now) {
+  const std::size_t N = mesh.cells();
+  for (int q = 0; q < 3; ++q) {
+    auto& h = hbya_[static_cast<std::size_t>(q)];
+    const auto& u = now.u[static_cast<std::size_t>(q)];
+    h.resize(N);
+    for (std::size_t c = 0; c < N; ++c) {
+      double s = source_[static_cast<std::size_t>(q)][c];
+      mesh.cell_faces.for_faces(
+          c, [&](std::size_t f) { s -= A_.lower[f] * u[static_cast<std::size_t>(mesh.owner[f])]; },
+          [&](std::size_t f) { s -= A_.upper[f] * u[static_cast<std::size_t>(mesh.neighbour[f])]; });
+      h[c] = s / A_.diag[c];
+    }
+  }
+}
+
+}  // namespace partita::fluid

@@ -1,0 +1,225 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "partita/fluid/compressible/equations.hpp"
+#include "partita/fluid/discretization.hpp"
+
+namespace partita::fluid {
+
+CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettings& s, const GasLevels& q,
+                                             const MomentumEquation& momentum, double relax_pressure, double relax_velocity) {
+  (void)relax_velocity;
+  const std::size_t N = mesh.cells(), F = mesh.faces(), B = mesh.boundary_faces();
+  GasFields& now = q.now;
+  const GasBoundaryState& bs = q.boundary;
+  const LduMatrix& A = momentum.matrix();
+  const auto& hbya = momentum.hbya();
+  const auto& rAU = momentum.rAU();
+  const bool bounded = s.convection == Convection::VanLeer;
+  const bool tsi = s.interpolation == Interpolation::TimeStepIndependent;
+  gauss_gradient(mesh, now.p, bs.p, gp_);
+  // Face volume fluxes U* by momentum interpolation with the current pressure (METHOD.md
+  // §2): Rhie-Chow, or the time-step-independent variant (seed eq. 3-67) in which the
+  // old-level and relaxation parts of H are replaced on the face by the same coefficients
+  // times the old face fluxes, over the face-averaged a_P.
+  if (tsi)
+    for (int c = 0; c < 3; ++c) {
+      auto& r = rest_[static_cast<std::size_t>(c)];
+      r.resize(N);
+      const auto k = static_cast<std::size_t>(c);
+      for (std::size_t i = 0; i < N; ++i)
+        r[i] = A.diag[i] * hbya[k][i] - momentum.c_old()[i] * q.old.u[k][i] - momentum.c_old2()[i] * q.old2.u[k][i] -
+               momentum.c_relax()[i] * q.prev.u[k][i];
+    }
+  U_.resize(F);
+  D_.resize(F);
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    const Eigen::Vector3d& S = mesh.area[f];
+    const Eigen::Vector3d& d = mesh.delta[f];
+    const double k = orthogonal_coefficient(S, d);
+    double U, rAUf;
+    if (tsi) {
+      Eigen::Vector3d h;
+      for (int c = 0; c < 3; ++c) h(c) = interpolate(mesh, rest_[static_cast<std::size_t>(c)], f);
+      const double af = interpolate(mesh, A.diag, f);
+      U = (h.dot(S) + interpolate(mesh, momentum.c_old(), f) * q.old.vflux[f] +
+           interpolate(mesh, momentum.c_old2(), f) * q.old2.vflux[f] + interpolate(mesh, momentum.c_relax(), f) * q.prev.vflux[f]) /
+          af;
+      rAUf = interpolate(mesh, mesh.volume, f) / af;
+    } else {
+      Eigen::Vector3d h;
+      for (int c = 0; c < 3; ++c) h(c) = interpolate(mesh, hbya[static_cast<std::size_t>(c)], f);
+      U = h.dot(S);
+      rAUf = interpolate(mesh, rAU, f);
+    }
+    U -= rAUf * (k * (now.p[n] - now.p[o]) + (S - k * d).dot(interpolate(mesh, gp_, f)));
+    U_[f] = U;
+    D_[f] = rAUf * k;
+  }
+  bU_.assign(B, 0.0);
+  bD_.assign(B, 0.0);
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    const Eigen::Vector3d& S = mesh.boundary_area[f];
+    switch (bs.flow[f]) {
+      case FaceFlow::Closed:
+        break;
+      case FaceFlow::Inflow:
+        bU_[f] = Eigen::Vector3d(bs.u[0][f], bs.u[1][f], bs.u[2][f]).dot(S);
+        break;
+      case FaceFlow::FixedPressure: {
+        const double k = orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
+        bD_[f] = rAU[P] * k;
+        bU_[f] = Eigen::Vector3d(hbya[0][P], hbya[1][P], hbya[2][P]).dot(S) - bD_[f] * (bs.p[f] - now.p[P]);
+        break;
+      }
+      case FaceFlow::Extrapolated:
+        bU_[f] = now.velocity(P).dot(S);
+        break;
+    }
+  }
+  // Face densities, upwind with the bounded second-order correction.
+  gauss_gradient(mesh, now.rho, bs.rho, grho_);
+  rhof_.resize(F);
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    const bool from_owner = U_[f] >= 0;
+    const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
+    const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
+    rhof_[f] = now.rho[C] + (bounded ? van_leer_correction(now.rho[C], now.rho[Dn], grho_[C], dCD) : 0.0);
+  }
+  brho_.resize(B);
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    brho_[f] = (bs.flow[f] == FaceFlow::Inflow || (bs.flow[f] == FaceFlow::FixedPressure && bU_[f] < 0)) ? bs.rho[f] : now.rho[P];
+  }
+  // Mass imbalance of the predicted fluxes: d(rho J)/dt + sum m*.
+  rhs_.assign(N, 0.0);
+  std::vector<double> scale(N, 0.0);
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    const double m = rhof_[f] * U_[f];
+    rhs_[o] -= m;
+    rhs_[n] += m;
+    scale[o] += std::abs(m);
+    scale[n] += std::abs(m);
+  }
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    const double m = bs.flow[f] == FaceFlow::Inflow ? bs.mflux[f] : brho_[f] * bU_[f];
+    rhs_[P] -= m;
+    scale[P] += std::abs(m);
+  }
+  if (!q.time.steady)
+    for (std::size_t c = 0; c < N; ++c) {
+      const double V = mesh.volume[c];
+      rhs_[c] -= (q.time.a0 * now.rho[c] + q.time.a1 * q.old.rho[c] + q.time.a2 * q.old2.rho[c]) * V / q.time.dt;
+      scale[c] += q.time.a0 * now.rho[c] * V / q.time.dt;
+    }
+  CorrectionResult result;
+  double imbalance = 0, total = 0;
+  for (std::size_t c = 0; c < N; ++c) imbalance += std::abs(rhs_[c]), total += scale[c];
+  result.continuity = imbalance / (total + 1e-300);
+  // The p' equation: d(psi p')/dt J + sum_f [psi_up U* p'_up - rho_f D_f (p'_N - p'_P)] = -imbalance.
+  // Convection of p' (the density change) and diffusion (the velocity change): elliptic
+  // at low Mach numbers, hyperbolic at high ones.
+  L_.owner = &mesh.owner;
+  L_.neighbour = &mesh.neighbour;
+  L_.cell_faces = &mesh.cell_faces;
+  L_.resize(N, F);
+  L_.zero();
+  auto psi = [&](std::size_t c) { return s.gas.psi(now.T[c]); };
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    const double Dr = rhof_[f] * D_[f];
+    L_.diag[o] += Dr;
+    L_.diag[n] += Dr;
+    L_.upper[f] -= Dr;
+    L_.lower[f] -= Dr;
+    if (U_[f] >= 0) {
+      L_.diag[o] += psi(o) * U_[f];
+      L_.lower[f] -= psi(o) * U_[f];
+    } else {
+      L_.upper[f] += psi(n) * U_[f];
+      L_.diag[n] -= psi(n) * U_[f];
+    }
+  }
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    switch (bs.flow[f]) {
+      case FaceFlow::Closed:
+        break;
+      case FaceFlow::Inflow:
+        L_.diag[P] += bs.dmflux_dp[f];
+        break;
+      case FaceFlow::FixedPressure:
+        L_.diag[P] += brho_[f] * bD_[f] + std::max(bU_[f], 0.0) * psi(P);
+        break;
+      case FaceFlow::Extrapolated:
+        L_.diag[P] += psi(P) * bU_[f];
+        break;
+    }
+  }
+  if (!q.time.steady)
+    for (std::size_t c = 0; c < N; ++c) L_.diag[c] += q.time.a0 * psi(c) * mesh.volume[c] / q.time.dt;
+  pc_.assign(N, 0.0);
+  const auto r = solve_bicgstab_dilu(L_, pc_, rhs_, s.pressure_solver);
+  if (!std::isfinite(r.final_residual))
+    throw std::runtime_error("compressible flow solver diverged (pressure-correction residual is not finite): reduce the time step");
+  result.iterations = r.iterations;
+  // Corrections: the mass fluxes exactly as in the p' equation (so continuity holds to the
+  // solver's tolerance), the volume fluxes by their pressure part.
+  for (std::size_t f = 0; f < F; ++f) {
+    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    const double dp = pc_[n] - pc_[o];
+    const double up = U_[f] >= 0 ? psi(o) * pc_[o] : psi(n) * pc_[n];
+    now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp) + up * U_[f];
+    now.vflux[f] = U_[f] - D_[f] * dp;
+  }
+  pcb_.resize(B);
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    pcb_[f] = pc_[P];
+    switch (bs.flow[f]) {
+      case FaceFlow::Closed:
+        now.bmflux[f] = 0.0;
+        now.bvflux[f] = 0.0;
+        break;
+      case FaceFlow::Inflow:
+        now.bmflux[f] = bs.mflux[f] + bs.dmflux_dp[f] * pc_[P];
+        now.bvflux[f] = bU_[f];
+        break;
+      case FaceFlow::FixedPressure:
+        pcb_[f] = 0.0;
+        now.bvflux[f] = bU_[f] + bD_[f] * pc_[P];
+        now.bmflux[f] = brho_[f] * now.bvflux[f] + (bU_[f] > 0 ? psi(P) * pc_[P] * bU_[f] : 0.0);
+        break;
+      case FaceFlow::Extrapolated:
+        now.bvflux[f] = bU_[f];
+        now.bmflux[f] = (brho_[f] + psi(P) * pc_[P]) * bU_[f];
+        break;
+    }
+  }
+  for (std::size_t c = 0; c < N; ++c) {
+    now.p[c] += relax_pressure * pc_[c];
+    if (!(now.p[c] > 0))
+      throw std::runtime_error(fmt::format("compressible flow solver: pressure {:g} Pa in {} (the step diverged: reduce the time step "
+                                           "or the pressure relaxation)",
+                                           now.p[c], mesh.describe_cell(c)));
+  }
+  // Velocities from the corrected pressure: u = HbyA - (V/a_P) grad p.
+  pb_.resize(B);
+  for (std::size_t f = 0; f < B; ++f)
+    pb_[f] = bs.flow[f] == FaceFlow::FixedPressure ? bs.p[f] : now.p[static_cast<std::size_t>(mesh.boundary_owner[f])];
+  gauss_gradient(mesh, now.p, pb_, gp_);
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] = hbya[static_cast<std::size_t>(k)][c] - rAU[c] * gp_[c](k);
+  for (std::size_t c = 0; c < N; ++c) now.rho[c] = s.gas.density(now.p[c], now.T[c]);
+  return result;
+}
+
+}  // namespace partita::fluid
