@@ -165,7 +165,9 @@ SolveResult start(const LduMatrix& A, const std::vector<double>& x, const std::v
   for_cells(x.size(), [&](std::size_t i) { r[i] = b[i] - Ax[i]; });
   scale = normalization(A, x, b, Ax);
   SolveResult res;
-  res.initial_residual = res.final_residual = sum_abs(r) / scale;
+  res.initial_sum = sum_abs(r);
+  res.scale = scale;
+  res.initial_residual = res.final_residual = res.initial_sum / scale;
   return res;
 }
 }  // namespace

@@ -60,7 +60,8 @@ struct CavityProfiles {
   double u_at = 0, v_at = 0;        // where the largest errors are (y, x)
 };
 
-inline CavityProfiles compare_with_ghia(const FlowSolver& s, int n, const GhiaTable& g) {
+template <typename Solver>  // FlowSolver or GasSolver
+CavityProfiles compare_with_ghia(const Solver& s, int n, const GhiaTable& g) {
   const auto& m = s.mesh();
   auto cell_of = [&](int i, int j) {
     // Single block or blocks in a 2-D layout: find the cell by its centre.

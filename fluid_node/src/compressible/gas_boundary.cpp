@@ -1,4 +1,5 @@
 #include "partita/fluid/compressible/gas_boundary.hpp"
+#include "partita/fluid/discretization.hpp"
 
 #include <fmt/format.h>
 
@@ -119,7 +120,30 @@ GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : sett
 void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryState& b) const {
   const Gas& gas = settings_->gas;
   const double g = gas.gamma, cp = gas.cp();
-  b.resize(mesh.boundary_faces());
+  const std::size_t B = mesh.boundary_faces();
+  // Pressure and temperature carried from the cell centre to the face centre along the
+  // face by the cell gradient (taken with the face values of the last update), so that
+  // a zero normal gradient on a skewed cell is not a displaced value: on a 30-degree
+  // skewed shock tube, p_b = p_P put the waves 5 to 11 cells off.
+  std::vector<double> p_face(B), T_face(B);
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    p_face[f] = b.p.size() == B ? b.p[f] : q.p[P];
+    T_face[f] = b.T.size() == B ? b.T[f] : q.T[P];
+  }
+  gauss_gradient(mesh, q.p, p_face, gp_);
+  gauss_gradient(mesh, q.T, T_face, gT_);
+  for (std::size_t f = 0; f < B; ++f) {
+    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+    const Eigen::Vector3d n = mesh.boundary_area[f].normalized();
+    Eigen::Vector3d d = mesh.boundary_centre[f] - mesh.centre[P];
+    d -= d.dot(n) * n;  // along the face only: zero normal gradient
+    p_face[f] = q.p[P] + gp_[P].dot(d);
+    T_face[f] = q.T[P] + gT_[P].dot(d);
+    if (!(p_face[f] > 0) || !(T_face[f] > 0)) p_face[f] = q.p[P], T_face[f] = q.T[P];
+  }
+  const std::vector<double> extrapolated_p = std::move(p_face), extrapolated_T = std::move(T_face);
+  b.resize(B);
   for (std::size_t pi = 0; pi < mesh.patches.size(); ++pi) {
     const Patch& patch = mesh.patches[pi];
     const GasCondition condition = conditions_[pi];
@@ -131,7 +155,7 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryStat
       const Eigen::Vector3d uP = q.velocity(P);
       // Start from the interior (zero gradient), then impose what the condition fixes.
       Eigen::Vector3d ub = uP;
-      double pb = q.p[P], Tb = q.T[P];
+      double pb = extrapolated_p[f], Tb = extrapolated_T[f];
       FaceFlow flow = FaceFlow::Closed;
       double dm_dp = 0.0;
       switch (condition) {
@@ -172,7 +196,7 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryStat
             if (u_out) *u_out = u, *T_out = T;
             return gas.density(p, T) * u.dot(S);
           };
-          pb = std::min(q.p[P], v.pressure);
+          pb = std::min(pb, v.pressure);
           const double m = mass_flux(pb, &ub, &Tb);
           const double h = 1e-6 * v.pressure;
           dm_dp = (mass_flux(pb + h, nullptr, nullptr) - mass_flux(pb - h, nullptr, nullptr)) / (2 * h);

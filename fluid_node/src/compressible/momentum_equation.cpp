@@ -91,16 +91,20 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
 
 double MomentumEquation::solve(const FvMesh& mesh, const GasSettings& s, GasFields& now, const std::vector<double>& pb) {
   gauss_gradient(mesh, now.p, pb, gp_);
-  double residual = 0;
+  // One residual for the vector: the components' residual sums over their scales summed, so
+  // that a component at rest (whose own normalized residual is round-off over round-off)
+  // does not decide convergence.
+  double sum = 0, scale = 0;
   for (int c = 0; c < 3; ++c) {
     b_.resize(mesh.cells());
     for (std::size_t i = 0; i < b_.size(); ++i) b_[i] = source_[static_cast<std::size_t>(c)][i] - mesh.volume[i] * gp_[i](c);
     const auto r = solve_bicgstab_dilu(A_, now.u[static_cast<std::size_t>(c)], b_, s.momentum_solver);
     if (!std::isfinite(r.final_residual))
       throw std::runtime_error("compressible flow solver diverged (momentum residual is not finite): reduce the time step");
-    residual = std::max(residual, r.initial_residual);
+    sum += r.initial_sum;
+    scale += r.scale;
   }
-  return residual;
+  return sum / scale;
 }
 
 void MomentumEquation::update_hbya(const FvMesh& mesh, const GasFields& now) {

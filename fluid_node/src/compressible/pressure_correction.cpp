@@ -214,7 +214,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // Velocities from the corrected pressure: u = HbyA - (V/a_P) grad p.
   pb_.resize(B);
   for (std::size_t f = 0; f < B; ++f)
-    pb_[f] = bs.flow[f] == FaceFlow::FixedPressure ? bs.p[f] : now.p[static_cast<std::size_t>(mesh.boundary_owner[f])];
+    pb_[f] = bs.p[f] + (bs.flow[f] == FaceFlow::FixedPressure ? 0.0 : relax_pressure * pc_[static_cast<std::size_t>(mesh.boundary_owner[f])]);
   gauss_gradient(mesh, now.p, pb_, gp_);
   for (int k = 0; k < 3; ++k)
     for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] = hbya[static_cast<std::size_t>(k)][c] - rAU[c] * gp_[c](k);

@@ -101,6 +101,9 @@ struct LduMatrix {
 struct SolveResult {
   int iterations = 0;
   double initial_residual = 0, final_residual = 0;  // normalized as OpenFOAM does (|b - Ax| / scale)
+  // The initial residual's parts, sum |b - Ax| and the scale, for residuals over several
+  // systems (the components of a vector: the sum of the parts over the sum of the scales).
+  double initial_sum = 0, scale = 1;
   bool converged = false;
 };
 

@@ -49,6 +49,7 @@ class GasSolver {
   const FvMesh& mesh() const { return mesh_; }
   const GasFields& fields() const { return now_; }
   const GasSettings& settings() const { return settings_; }
+  Eigen::Vector3d velocity(std::size_t cell) const { return now_.velocity(cell); }
   double mach(std::size_t cell) const;
   // Static pressure [Pa] at the faces of a patch, face order; the pressure and viscous
   // force of the gas on it [N].
