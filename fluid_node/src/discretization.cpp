@@ -23,15 +23,15 @@ void gauss_gradient(const FvMesh& mesh, const std::vector<double>& phi, const st
 }
 
 void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
-                                     LduMatrix& A) {
-  const bool diffusion = !gamma.empty();
+                                     LduMatrix& A, ConvectionForm form) {
+  const bool diffusion = !gamma.empty(), convective = form == ConvectionForm::Convective;
   for (std::size_t f = 0; f < mesh.faces(); ++f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const double mf = m[f];
-    double D = diffusion ? gamma[f] * orthogonal_coefficient(mesh.area[f], mesh.delta[f]) : 0.0;
-    A.diag[o] += std::max(mf, 0.0) + D;
+    const double D = diffusion ? gamma[f] * orthogonal_coefficient(mesh.area[f], mesh.delta[f]) : 0.0;
+    A.diag[o] += (convective ? std::max(-mf, 0.0) : std::max(mf, 0.0)) + D;
     A.upper[f] += std::min(mf, 0.0) - D;
-    A.diag[n] += std::max(-mf, 0.0) + D;
+    A.diag[n] += (convective ? std::max(mf, 0.0) : std::max(-mf, 0.0)) + D;
     A.lower[f] += std::min(-mf, 0.0) - D;
   }
 }

@@ -221,12 +221,13 @@ struct NozzleRun {
   double change = 0;  // largest |p - p_before| / p0 over the last step
 };
 
-NozzleRun nozzle(int n, double exit_pressure_ratio, int max_steps) {
+NozzleRun nozzle(int n, double exit_pressure_ratio, int max_steps, double courant = 5.0, int outer = 10, double au = 0.8, double ap = 0.5, Convection conv = Convection::VanLeer) {
   GasSettings s;
+  s.convection = conv;
   s.inviscid = true;
-  s.outer_iterations = 10;
-  s.relax_velocity = 0.8;
-  s.relax_pressure = 0.5;
+  s.outer_iterations = outer;
+  s.relax_velocity = au;
+  s.relax_pressure = ap;
   s.relax_energy = 0.9;
   const double p0 = 1e5, T0 = 300;
   s.patches["inlet"] = {GasCondition::TotalInlet, Eigen::Vector3d(1, 0, 0), p0, T0};
@@ -236,7 +237,7 @@ NozzleRun nozzle(int n, double exit_pressure_ratio, int max_steps) {
   // Pseudo-time steps at an acoustic Courant number of about 5 (10 outer iterations each)
   // until the pressure stops changing. At 20 the van Leer solution did not settle (upwind
   // did): see docs/fluid.md.
-  const double dt = 5.0 * kNozzleLength / n / std::sqrt(1.4 * 287.05 * T0);
+  const double dt = courant * kNozzleLength / n / std::sqrt(1.4 * 287.05 * T0);
   NozzleRun r;
   std::vector<double> before = solver.fields().p;
   for (r.steps = 1; r.steps <= max_steps; ++r.steps) {
@@ -353,6 +354,36 @@ TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   EXPECT_LT(difference, 0.015);
   EXPECT_LT(std::abs(e.u_error - ei.u_error), 0.01);
   EXPECT_LT(std::abs(e.v_error - ei.v_error), 0.01);
+}
+
+TEST(Explore, DISABLED_NozzleLargeSteps) {
+  struct V { double cfl; int outer; double au, ap; Convection c; };
+  for (V v : {V{100, 30, 0.7, 0.3, Convection::Upwind}}) {
+    try {
+      const NozzleRun r = nozzle(100, 0.9, 1500, v.cfl, v.outer, v.au, v.ap, v.c);
+      double worst = 0;
+      const double g = 1.4, pe = 0.9, Me = std::sqrt(2 / (g - 1) * (std::pow(1 / pe, (g - 1) / g) - 1));
+      const double Astar = nozzle_area(kNozzleLength) / area_ratio(Me, g);
+      for (std::size_t c = 0; c < r.x.size(); ++c) { const double ex = mach_of_area(nozzle_area(r.x[c]) / Astar, false, g); worst = std::max(worst, std::abs(r.mach[c] - ex) / ex); }
+      std::printf("cfl %.0f outer %d au %.1f ap %.1f %s: steps %d change %.1e worst %.3f%%\n", v.cfl, v.outer, v.au, v.ap, v.c == Convection::Upwind ? "up" : "vl", r.steps, r.change, 100 * worst);
+    } catch (const std::exception& ex) { std::printf("cfl %.0f: %s\n", v.cfl, ex.what()); }
+  }
+}
+
+TEST(Explore, DISABLED_SodLargeSteps) {
+  for (double cfl : {2.0, 5.0, 10.0})
+    for (auto conv : {Convection::Upwind, Convection::VanLeer}) {
+      GasSettings s = shock_tube_settings();
+      s.convection = conv;
+      try {
+        const ShockTube t = sod(200, 0.0, 1, cfl, s);
+        const SodErrors e = sod_errors(t);
+        std::printf("cfl %.0f %s: L1 rho %.5f u %.5f p %.5f; outer %.1f max %.0f\n", cfl, conv == Convection::Upwind ? "upwind" : "vanleer", e.rho, e.u, e.p,
+                    double(t.outer) / t.steps, t.max_outer);
+      } catch (const std::exception& ex) {
+        std::printf("cfl %.0f: %s\n", cfl, ex.what());
+      }
+    }
 }
 
 }  // namespace

@@ -12,7 +12,8 @@ namespace partita::fluid {
 double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax) {
   // Total enthalpy (seed eq. 3-14): d(rho H J)/dt - d(p J)/dt + sum m_f H_f
   //   = div(k/c_p grad h) + div(tau . u), h = H - |u|^2/2,
-  // i.e. the conservation of the total energy rho E = rho H - p.
+  // i.e. the conservation of the total energy rho E = rho H - p, assembled less H times
+  // the continuity residual (which vanishes as the outer iterations converge).
   const std::size_t N = mesh.cells(), F = mesh.faces(), B = mesh.boundary_faces();
   GasFields& now = q.now;
   const GasBoundaryState& bs = q.boundary;
@@ -25,7 +26,7 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   face_viscosity(mesh, s, now, mu_);
   gamma_.resize(mu_.size());
   for (std::size_t f = 0; f < mu_.size(); ++f) gamma_[f] = mu_[f] / s.gas.prandtl;  // k / c_p
-  add_upwind_convection_diffusion(mesh, now.mflux, gamma_, A_);
+  add_upwind_convection_diffusion(mesh, now.mflux, gamma_, A_, ConvectionForm::Convective);
   gauss_gradient(mesh, now.H, bs.H, gH_);
   source_.assign(N, 0.0);
   add_deferred_corrections(mesh, now.mflux, gamma_, now.H, gH_, s.convection == Convection::VanLeer, source_);
@@ -58,9 +59,9 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   }
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
-    const double m = now.bmflux[f];
-    A_.diag[P] += std::max(m, 0.0);
-    source_[P] -= std::min(m, 0.0) * bs.H[f];
+    const double inflow = std::max(-now.bmflux[f], 0.0);  // convective form: inflow faces only
+    A_.diag[P] += inflow;
+    source_[P] += inflow * bs.H[f];
     if (bs.fixed_temperature[f] && !s.inviscid) {
       const Eigen::Vector3d& S = mesh.boundary_area[f];
       const double D = s.gas.viscosity(bs.T[f]) / s.gas.prandtl * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
@@ -72,7 +73,8 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
     const double dt = q.time.dt;
     for (std::size_t c = 0; c < N; ++c) {
       const double V = mesh.volume[c];
-      A_.diag[c] += q.time.a0 * now.rho[c] * V / dt;
+      // d(rho H J)/dt less H d(rho J)/dt, as for momentum.
+      A_.diag[c] -= (q.time.a1 * q.old.rho[c] + q.time.a2 * q.old2.rho[c]) * V / dt;
       source_[c] -= (q.time.a1 * q.old.rho[c] * q.old.H[c] + q.time.a2 * q.old2.rho[c] * q.old2.H[c]) * V / dt;
       source_[c] += (q.time.a0 * now.p[c] + q.time.a1 * q.old.p[c] + q.time.a2 * q.old2.p[c]) * V / dt;
     }

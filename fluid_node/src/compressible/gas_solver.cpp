@@ -80,6 +80,8 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
       refresh_boundary();
     }
     s.energy_residual = energy_.solve(mesh_, settings_, levels, ae);
+    if (getenv("GAS_DEBUG")) { double tmin = 1e300, umax = 0; std::size_t ct = 0; for (std::size_t c = 0; c < mesh_.cells(); ++c) { if (now_.T[c] < tmin) tmin = now_.T[c], ct = c; umax = std::max(umax, now_.velocity(c).norm()); }
+      fprintf(stderr, "  outer %d: mom %.2e cont %.2e energy %.2e; Tmin %.1f at %zu, umax %.1f, p0 %.0f T0 %.1f u0 %.1f\n", s.iterations, s.momentum_residual, s.continuity, s.energy_residual, tmin, ct, umax, now_.p[0], now_.T[0], now_.u[0][0]); }
     if (std::max({s.momentum_residual, s.energy_residual, s.continuity}) < tolerance) {
       s.converged = true;
       break;

@@ -31,7 +31,7 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
   A_.resize(N, F);
   A_.zero();
   face_viscosity(mesh, s, u, mu_face_);
-  add_upwind_convection_diffusion(mesh, u.mflux, mu_face_, A_);
+  add_upwind_convection_diffusion(mesh, u.mflux, mu_face_, A_, ConvectionForm::Convective);
   const bool bounded = s.convection == Convection::VanLeer;
   for (int c = 0; c < 3; ++c) {
     gauss_gradient(mesh, u.u[static_cast<std::size_t>(c)], q.boundary.u[static_cast<std::size_t>(c)], grad_[static_cast<std::size_t>(c)]);
@@ -54,9 +54,9 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
   }
   for (std::size_t f = 0; f < mesh.boundary_faces(); ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
-    const double m = u.bmflux[f];
-    A_.diag[P] += std::max(m, 0.0);
-    for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] -= std::min(m, 0.0) * q.boundary.u[static_cast<std::size_t>(c)][f];
+    const double inflow = std::max(-u.bmflux[f], 0.0);  // convective form: inflow faces only
+    A_.diag[P] += inflow;
+    for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += inflow * q.boundary.u[static_cast<std::size_t>(c)][f];
     if (q.boundary.no_slip[f] && !s.inviscid) {
       const Eigen::Vector3d& S = mesh.boundary_area[f];
       const double D = s.gas.viscosity(q.boundary.T[f]) * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
@@ -64,16 +64,18 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
       for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += D * q.boundary.u[static_cast<std::size_t>(c)][f];
     }
   }
-  // Time derivative of rho J u (METHOD.md §1, eq. 3-57's rho J / dt), backward Euler or BDF2.
+  // Time derivative of rho J u (METHOD.md §1, eq. 3-57's rho J / dt), backward Euler or BDF2,
+  // less u_P d(rho J)/dt as the convection is less u_P sum m: (a1 rho^n (u^n - u) + a2
+  // rho^{n-1} (u^{n-1} - u)) J / dt, so a_P holds the old densities only.
   c1_.assign(N, 0.0);
   c2_.assign(N, 0.0);
   cr_.assign(N, 0.0);
   if (!q.time.steady) {
     const double dt = q.time.dt;
     for (std::size_t c = 0; c < N; ++c) {
-      A_.diag[c] += q.time.a0 * u.rho[c] * mesh.volume[c] / dt;
       c1_[c] = -q.time.a1 * q.old.rho[c] * mesh.volume[c] / dt;
       c2_[c] = -q.time.a2 * q.old2.rho[c] * mesh.volume[c] / dt;
+      A_.diag[c] += c1_[c] + c2_[c];
       for (int k = 0; k < 3; ++k)
         source_[static_cast<std::size_t>(k)][c] += c1_[c] * q.old.u[static_cast<std::size_t>(k)][c] + c2_[c] * q.old2.u[static_cast<std::size_t>(k)][c];
     }

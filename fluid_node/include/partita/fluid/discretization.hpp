@@ -38,8 +38,13 @@ inline double van_leer_correction(double phi_C, double phi_D, const Eigen::Vecto
 // Convection by the face mass fluxes m (interior faces, owner to neighbour) and diffusion
 // with face coefficients gamma (none if empty) into A: upwind, and the orthogonal part of
 // the diffusion (seed eq. 3-57's a_nb). One matrix serves every component of a vector.
+// Conservative: sum_f m_f phi_f, a_P = sum a_nb + net outflow. Convective: sum_f m_f
+// (phi_f - phi_P), the same less phi_P times the continuity residual, a_P = sum a_nb
+// (the cell value a weighted mean of its upwind neighbours while continuity is not yet
+// met, and the conservative answer once it is).
+enum class ConvectionForm { Conservative, Convective };
 void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
-                                     LduMatrix& A);
+                                     LduMatrix& A, ConvectionForm form = ConvectionForm::Conservative);
 // The deferred parts of the same terms for one scalar phi, into its source: the van Leer
 // face value minus the upwind one when `bounded`, and the non-orthogonal part of the
 // diffusion with the interpolated gradient. Boundary faces are the equation's business.
