@@ -117,12 +117,9 @@ SodErrors sod_errors(const ShockTube& t) {
 }
 
 GasSettings shock_tube_settings() {
-  GasSettings s;
+  GasSettings s;  // SIMPLEC, van Leer
   s.outer_iterations = 50;
   s.outer_tolerance = 1e-6;
-  s.relax_velocity = 0.8;
-  s.relax_pressure = 0.5;
-  s.relax_energy = 0.9;
   return s;
 }
 
@@ -216,32 +213,29 @@ double shock_total_pressure_ratio(double M1, double g) {
 
 struct NozzleRun {
   std::vector<double> x, mach, p;
-  int steps = 0;
+  int steps = 0, outer = 0;  // pseudo-steps, and outer iterations over them
   bool converged = false;
   double change = 0;  // largest |p - p_before| / p0 over the last step
 };
 
-NozzleRun nozzle(int n, double exit_pressure_ratio, int max_steps, double courant = 5.0, int outer = 10, double au = 0.8, double ap = 0.5, Convection conv = Convection::VanLeer) {
-  GasSettings s;
-  s.convection = conv;
+NozzleRun nozzle(int n, double exit_pressure_ratio, int max_steps, double courant = 100.0,
+                 Convection convection = Convection::VanLeer) {
+  GasSettings s;  // SIMPLEC
+  s.convection = convection;
   s.inviscid = true;
-  s.outer_iterations = outer;
-  s.relax_velocity = au;
-  s.relax_pressure = ap;
-  s.relax_energy = 0.9;
+  s.outer_iterations = 20;
   const double p0 = 1e5, T0 = 300;
   s.patches["inlet"] = {GasCondition::TotalInlet, Eigen::Vector3d(1, 0, 0), p0, T0};
   s.patches["outlet"] = {GasCondition::StaticOutlet, Eigen::Vector3d::Zero(), exit_pressure_ratio * p0, 0.0};
   GasSolver solver(nozzle_grid(n), s);
   solver.set_uniform(Eigen::Vector3d::Zero(), exit_pressure_ratio * p0, T0);
-  // Pseudo-time steps at an acoustic Courant number of about 5 (10 outer iterations each)
-  // until the pressure stops changing. At 20 the van Leer solution did not settle (upwind
-  // did): see docs/fluid.md.
+  // Pseudo-time steps at an acoustic Courant number (|u| + c) dt / dx of `courant` (20
+  // outer iterations each) until the pressure stops changing.
   const double dt = courant * kNozzleLength / n / std::sqrt(1.4 * 287.05 * T0);
   NozzleRun r;
   std::vector<double> before = solver.fields().p;
   for (r.steps = 1; r.steps <= max_steps; ++r.steps) {
-    solver.step(dt);
+    r.outer += solver.step(dt).iterations;
     double change = 0;
     for (std::size_t c = 0; c < before.size(); ++c) change = std::max(change, std::abs(solver.fields().p[c] - before[c]) / p0);
     before = solver.fields().p;
@@ -274,6 +268,23 @@ TEST(Nozzle, SubsonicFlowFollowsTheAreaMachRelation) {
   std::printf("subsonic nozzle, 200 cells, exit p/p0 %.2f (throat Mach %.4f): %d pseudo-steps, largest Mach error %.3f %% at x = %.3f\n",
               pe, mach_of_area(1.0 / Astar, false, g), r.steps, 100 * worst, at);
   EXPECT_LT(worst, 0.005);
+}
+
+TEST(Nozzle, LargeStepsReachTheSameSteadyState) {
+  // Acoustic Courant 20, 100, 500 (upwind; van Leer settles up to 100): the same steady
+  // flow, in fewer pseudo-steps. "The same" to 1.6e-4 of the throat Mach number: the
+  // outlet face's momentum interpolation has V/a_P, which holds rho V / dt (the interior
+  // faces' time-step-independent form does not reach the boundary yet).
+  std::vector<double> mach;
+  for (const double courant : {20.0, 100.0, 500.0}) {
+    const NozzleRun r = nozzle(100, 0.9, 2000, courant, Convection::Upwind);
+    EXPECT_TRUE(r.converged) << "Courant " << courant;
+    std::printf("nozzle, upwind, acoustic Courant %.0f: steady in %d pseudo-steps (%.1f outer iterations each); throat Mach %.5f\n",
+                courant, r.steps, static_cast<double>(r.outer) / r.steps, r.mach[50]);
+    mach.push_back(r.mach[50]);
+  }
+  EXPECT_NEAR(mach[1], mach[0], 2e-4 * mach[0]);
+  EXPECT_NEAR(mach[2], mach[0], 2e-4 * mach[0]);
 }
 
 TEST(Nozzle, NormalShockStandsWhereTheExitPressurePutsIt) {
@@ -354,36 +365,6 @@ TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   EXPECT_LT(difference, 0.015);
   EXPECT_LT(std::abs(e.u_error - ei.u_error), 0.01);
   EXPECT_LT(std::abs(e.v_error - ei.v_error), 0.01);
-}
-
-TEST(Explore, DISABLED_NozzleLargeSteps) {
-  struct V { double cfl; int outer; double au, ap; Convection c; };
-  for (V v : {V{100, 30, 0.7, 0.3, Convection::Upwind}}) {
-    try {
-      const NozzleRun r = nozzle(100, 0.9, 1500, v.cfl, v.outer, v.au, v.ap, v.c);
-      double worst = 0;
-      const double g = 1.4, pe = 0.9, Me = std::sqrt(2 / (g - 1) * (std::pow(1 / pe, (g - 1) / g) - 1));
-      const double Astar = nozzle_area(kNozzleLength) / area_ratio(Me, g);
-      for (std::size_t c = 0; c < r.x.size(); ++c) { const double ex = mach_of_area(nozzle_area(r.x[c]) / Astar, false, g); worst = std::max(worst, std::abs(r.mach[c] - ex) / ex); }
-      std::printf("cfl %.0f outer %d au %.1f ap %.1f %s: steps %d change %.1e worst %.3f%%\n", v.cfl, v.outer, v.au, v.ap, v.c == Convection::Upwind ? "up" : "vl", r.steps, r.change, 100 * worst);
-    } catch (const std::exception& ex) { std::printf("cfl %.0f: %s\n", v.cfl, ex.what()); }
-  }
-}
-
-TEST(Explore, DISABLED_SodLargeSteps) {
-  for (double cfl : {2.0, 5.0, 10.0})
-    for (auto conv : {Convection::Upwind, Convection::VanLeer}) {
-      GasSettings s = shock_tube_settings();
-      s.convection = conv;
-      try {
-        const ShockTube t = sod(200, 0.0, 1, cfl, s);
-        const SodErrors e = sod_errors(t);
-        std::printf("cfl %.0f %s: L1 rho %.5f u %.5f p %.5f; outer %.1f max %.0f\n", cfl, conv == Convection::Upwind ? "upwind" : "vanleer", e.rho, e.u, e.p,
-                    double(t.outer) / t.steps, t.max_outer);
-      } catch (const std::exception& ex) {
-        std::printf("cfl %.0f: %s\n", cfl, ex.what());
-      }
-    }
 }
 
 }  // namespace

@@ -88,12 +88,21 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   const auto r = solve_bicgstab_dilu(A_, now.H, source_, s.energy_solver);
   if (!std::isfinite(r.final_residual))
     throw std::runtime_error("compressible flow solver diverged (energy residual is not finite): reduce the time step");
+  // An outer iteration's T may fall below a fifth of the last iteration's (a strong wave
+  // in a large step): it is held there, and the solver stops if the step ends so.
+  clipped_ = 0;
   for (std::size_t c = 0; c < N; ++c) {
-    const double T = (now.H[c] - K_[c]) / cp;
-    if (!(T > 0))
-      throw std::runtime_error(fmt::format("compressible flow solver: temperature {:g} K in {} (the step diverged: reduce the time "
-                                           "step or the relaxation factors)",
-                                           T, mesh.describe_cell(c)));
+    double T = (now.H[c] - K_[c]) / cp;
+    if (!std::isfinite(T))
+      throw std::runtime_error(fmt::format("compressible flow solver: temperature not finite in {} (the step diverged: reduce the "
+                                           "time step or the relaxation factors)",
+                                           mesh.describe_cell(c)));
+    const double floor = 0.2 * q.prev.T[c];
+    if (T < floor) {
+      if (clipped_++ == 0) clipped_cell_ = c, clipped_value_ = T;
+      T = floor;
+      now.H[c] = cp * T + K_[c];
+    }
     now.T[c] = T;
     now.rho[c] = s.gas.density(now.p[c], T);
   }

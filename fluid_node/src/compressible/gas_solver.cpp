@@ -67,6 +67,7 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
                ae = simple ? settings_.relax_energy : 1.0;
   const GasLevels levels{now_, old_, old2_, prev_, bstate_, time_};
   GasStepStats s;
+  CorrectionResult last;
   for (s.iterations = 1; s.iterations <= max_outer; ++s.iterations) {
     prev_ = now_;
     refresh_boundary();
@@ -76,18 +77,25 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
       momentum_.update_hbya(mesh_, now_);
       const auto r = pressure_.correct(mesh_, settings_, levels, momentum_, ap, au);
       if (k == 0) s.continuity = r.continuity;
+      last = r;
       s.pressure_iterations += r.iterations;
       refresh_boundary();
     }
     s.energy_residual = energy_.solve(mesh_, settings_, levels, ae);
-    if (getenv("GAS_DEBUG")) { double tmin = 1e300, umax = 0; std::size_t ct = 0; for (std::size_t c = 0; c < mesh_.cells(); ++c) { if (now_.T[c] < tmin) tmin = now_.T[c], ct = c; umax = std::max(umax, now_.velocity(c).norm()); }
-      fprintf(stderr, "  outer %d: mom %.2e cont %.2e energy %.2e; Tmin %.1f at %zu, umax %.1f, p0 %.0f T0 %.1f u0 %.1f\n", s.iterations, s.momentum_residual, s.continuity, s.energy_residual, tmin, ct, umax, now_.p[0], now_.T[0], now_.u[0][0]); }
     if (std::max({s.momentum_residual, s.energy_residual, s.continuity}) < tolerance) {
       s.converged = true;
       break;
     }
   }
   s.iterations = std::min(s.iterations, max_outer);
+  if (last.clipped > 0)
+    throw std::runtime_error(fmt::format("compressible flow solver: pressure {:g} Pa in {} at the end of the step ({} cells held): "
+                                         "the step diverged; reduce the time step or the relaxation factors",
+                                         last.clipped_value, mesh_.describe_cell(last.clipped_cell), last.clipped));
+  if (energy_.clipped() > 0)
+    throw std::runtime_error(fmt::format("compressible flow solver: temperature {:g} K in {} at the end of the step ({} cells held): "
+                                         "the step diverged; reduce the time step or the relaxation factors",
+                                         energy_.clipped_value(), mesh_.describe_cell(energy_.clipped_cell()), energy_.clipped()));
   refresh_boundary();
   return s;
 }

@@ -21,6 +21,18 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   const bool bounded = s.convection == Convection::VanLeer;
   const bool tsi = s.interpolation == Interpolation::TimeStepIndependent;
   gauss_gradient(mesh, now.p, bs.p, gp_);
+  // SIMPLEC (Van Doormaal & Raithby 1984): the correction's coefficient V / (a_P - sum
+  // |a_nb|) instead of V / a_P, so the pressure needs no under-relaxation. U* is the same.
+  const bool simplec = s.consistent && relax_velocity < 1.0;
+  rAt_.resize(N);
+  diag_t_.resize(N);
+  for (std::size_t c = 0; c < N; ++c) diag_t_[c] = A.diag[c];
+  if (simplec)
+    for (std::size_t f = 0; f < F; ++f) {
+      diag_t_[static_cast<std::size_t>(mesh.owner[f])] += A.upper[f];
+      diag_t_[static_cast<std::size_t>(mesh.neighbour[f])] += A.lower[f];
+    }
+  for (std::size_t c = 0; c < N; ++c) rAt_[c] = mesh.volume[c] / diag_t_[c];
   // Face volume fluxes U* by momentum interpolation with the current pressure (METHOD.md
   // §2): Rhie-Chow, or the time-step-independent variant (seed eq. 3-67) in which the
   // old-level and relaxation parts of H are replaced on the face by the same coefficients
@@ -41,7 +53,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     const Eigen::Vector3d& S = mesh.area[f];
     const Eigen::Vector3d& d = mesh.delta[f];
     const double k = orthogonal_coefficient(S, d);
-    double U, rAUf;
+    double U, rAUf, rAtf;
     if (tsi) {
       Eigen::Vector3d h;
       for (int c = 0; c < 3; ++c) h(c) = interpolate(mesh, rest_[static_cast<std::size_t>(c)], f);
@@ -50,15 +62,17 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
            interpolate(mesh, momentum.c_old2(), f) * q.old2.vflux[f] + interpolate(mesh, momentum.c_relax(), f) * q.prev.vflux[f]) /
           af;
       rAUf = interpolate(mesh, mesh.volume, f) / af;
+      rAtf = simplec ? interpolate(mesh, mesh.volume, f) / interpolate(mesh, diag_t_, f) : rAUf;
     } else {
       Eigen::Vector3d h;
       for (int c = 0; c < 3; ++c) h(c) = interpolate(mesh, hbya[static_cast<std::size_t>(c)], f);
       U = h.dot(S);
       rAUf = interpolate(mesh, rAU, f);
+      rAtf = interpolate(mesh, rAt_, f);
     }
     U -= rAUf * (k * (now.p[n] - now.p[o]) + (S - k * d).dot(interpolate(mesh, gp_, f)));
     U_[f] = U;
-    D_[f] = rAUf * k;
+    D_[f] = rAtf * k;
   }
   bU_.assign(B, 0.0);
   bD_.assign(B, 0.0);
@@ -73,8 +87,8 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         break;
       case FaceFlow::FixedPressure: {
         const double k = orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
-        bD_[f] = rAU[P] * k;
-        bU_[f] = Eigen::Vector3d(hbya[0][P], hbya[1][P], hbya[2][P]).dot(S) - bD_[f] * (bs.p[f] - now.p[P]);
+        bU_[f] = Eigen::Vector3d(hbya[0][P], hbya[1][P], hbya[2][P]).dot(S) - rAU[P] * k * (bs.p[f] - now.p[P]);
+        bD_[f] = rAt_[P] * k;
         break;
       }
       case FaceFlow::Extrapolated:
@@ -180,10 +194,8 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp) + up * U_[f];
     now.vflux[f] = U_[f] - D_[f] * dp;
   }
-  pcb_.resize(B);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
-    pcb_[f] = pc_[P];
     switch (bs.flow[f]) {
       case FaceFlow::Closed:
         now.bmflux[f] = 0.0;
@@ -194,7 +206,6 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         now.bvflux[f] = bU_[f];
         break;
       case FaceFlow::FixedPressure:
-        pcb_[f] = 0.0;
         now.bvflux[f] = bU_[f] + bD_[f] * pc_[P];
         now.bmflux[f] = brho_[f] * now.bvflux[f] + (bU_[f] > 0 ? psi(P) * pc_[P] * bU_[f] : 0.0);
         break;
@@ -204,20 +215,30 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         break;
     }
   }
+  // As for the temperature: a pressure below a fifth of its value is held there, and the
+  // solver stops if the step ends so.
+  result.clipped = 0;
   for (std::size_t c = 0; c < N; ++c) {
+    if (!std::isfinite(pc_[c]))
+      throw std::runtime_error(fmt::format("compressible flow solver: pressure correction not finite in {}", mesh.describe_cell(c)));
+    const double p = now.p[c] + relax_pressure * pc_[c];
+    if (p < 0.2 * now.p[c]) {
+      if (result.clipped++ == 0) result.clipped_cell = c, result.clipped_value = p;
+      pc_[c] = -0.8 * now.p[c] / relax_pressure;
+    }
     now.p[c] += relax_pressure * pc_[c];
-    if (!(now.p[c] > 0))
-      throw std::runtime_error(fmt::format("compressible flow solver: pressure {:g} Pa in {} (the step diverged: reduce the time step "
-                                           "or the pressure relaxation)",
-                                           now.p[c], mesh.describe_cell(c)));
   }
-  // Velocities from the corrected pressure: u = HbyA - (V/a_P) grad p.
-  pb_.resize(B);
-  for (std::size_t f = 0; f < B; ++f)
-    pb_[f] = bs.p[f] + (bs.flow[f] == FaceFlow::FixedPressure ? 0.0 : relax_pressure * pc_[static_cast<std::size_t>(mesh.boundary_owner[f])]);
-  gauss_gradient(mesh, now.p, pb_, gp_);
+  // Velocities from the corrected pressure: u = HbyA - (V/a_P) grad p* - R grad(p - p*),
+  // R = V/a_P, or SIMPLEC's V/(a_P - sum |a_nb|).
   for (int k = 0; k < 3; ++k)
     for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] = hbya[static_cast<std::size_t>(k)][c] - rAU[c] * gp_[c](k);
+  pb_.resize(B);
+  for (std::size_t f = 0; f < B; ++f)
+    pb_[f] = bs.flow[f] == FaceFlow::FixedPressure ? 0.0 : relax_pressure * pc_[static_cast<std::size_t>(mesh.boundary_owner[f])];
+  for (std::size_t c = 0; c < N; ++c) pc_[c] *= relax_pressure;
+  gauss_gradient(mesh, pc_, pb_, gp_);
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] -= rAt_[c] * gp_[c](k);
   for (std::size_t c = 0; c < N; ++c) now.rho[c] = s.gas.density(now.p[c], now.T[c]);
   return result;
 }

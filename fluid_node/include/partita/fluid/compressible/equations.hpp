@@ -60,6 +60,8 @@ class MomentumEquation {
 struct CorrectionResult {
   double continuity = 0;  // sum |mass imbalance| / sum (rho J / dt + sum |m|) before the correction
   int iterations = 0;
+  std::size_t clipped = 0, clipped_cell = 0;  // cells whose pressure was held at a fifth of its value
+  double clipped_value = 0;
 };
 
 class PressureCorrection {
@@ -72,7 +74,7 @@ class PressureCorrection {
 
  private:
   LduMatrix L_;
-  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pcb_, pb_, grho_b_;
+  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pb_, rAt_, diag_t_;
   std::vector<Eigen::Vector3d> gp_, grho_, gpc_;
   std::array<std::vector<double>, 3> rest_;
 };
@@ -80,10 +82,16 @@ class PressureCorrection {
 class EnergyEquation {
  public:
   // Assembles and solves for H (under-relaxed by `relax`), then T = (H - |u|^2/2) / c_p
-  // and rho = p / (R T). Throws naming the cell where T would not be positive.
+  // and rho = p / (R T).
   double solve(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax);
+  // Cells whose temperature the last solve held at a fifth of the previous iteration's.
+  std::size_t clipped() const { return clipped_; }
+  std::size_t clipped_cell() const { return clipped_cell_; }
+  double clipped_value() const { return clipped_value_; }
 
  private:
+  std::size_t clipped_ = 0, clipped_cell_ = 0;
+  double clipped_value_ = 0;
   LduMatrix A_;
   std::vector<double> source_, gamma_, mu_, K_, Kb_;
   std::vector<Eigen::Vector3d> gH_, gK_;
