@@ -22,13 +22,10 @@ void check_finite(double residual, const char* where) {
                                          where));
 }
 
-Eigen::Vector3d face_velocity(const std::array<Eigen::Vector3d, 4>& before, const std::array<Eigen::Vector3d, 4>& after,
-                              double dt) {
-  return 0.25 * ((after[0] - before[0]) + (after[1] - before[1]) + (after[2] - before[2]) + (after[3] - before[3])) / dt;
-}
 }  // namespace
 
-FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(grid), settings_(std::move(settings)) {
+FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings)
+    : mesh_(grid), settings_(std::move(settings)), motion_(mesh_, settings_.gcl) {
   if (!(settings_.density > 0 && settings_.viscosity > 0)) throw std::runtime_error("flow solver: density and viscosity must be positive");
   if (settings_.threads < 1) throw std::runtime_error("flow solver: threads must be at least 1");
   omp_set_num_threads(settings_.threads);
@@ -42,19 +39,11 @@ FlowSolver::FlowSolver(const mesh::Grid& grid, FlowSettings settings) : mesh_(gr
   u_old_ = u_old2_ = u_prev_ = u_;
   p_.assign(N, 0.0);
   p_prev_ = p_;
-  J_ = mesh_.volume;
-  J_old_ = J_old2_ = J_;
   flux_.assign(F, 0.0);
   flux_old_ = flux_old2_ = flux_prev_ = flux_;
-  gflux_.assign(F, 0.0);
-  gflux_half_old_ = gflux_;
   bflux_.assign(B, 0.0);
-  bgflux_.assign(B, 0.0);
-  bgflux_half_old_ = bgflux_;
   area_old_ = area_old2_ = mesh_.area;
-  points_old_ = points_old2_ = mesh_.points;
   pb_.assign(B, 0.0);
-  bgrid_velocity_.assign(B, Eigen::Vector3d::Zero());
   fixed_pressure_.assign(B, 0);
   rAU_.assign(N, 0.0);
   for (std::size_t f = 0; f < F; ++f)  // the reference grid's orthogonal face coefficients
@@ -120,12 +109,12 @@ void FlowSolver::update_boundary_values() {
       if (kind == Boundary::FarField) kind = value.velocity.dot(S) < 0 ? Boundary::Inlet : Boundary::Outlet;
       switch (kind) {
         case Boundary::Wall:
-          ub = bgrid_velocity_[f];
-          bflux_[f] = bgflux_[f];
+          ub = motion_.bvelocity[f];
+          bflux_[f] = motion_.bflux[f];
           break;
         case Boundary::Lid:
           ub = value.velocity;
-          bflux_[f] = bgflux_[f];
+          bflux_[f] = motion_.bflux[f];
           break;
         case Boundary::Inlet:
           ub = value.velocity;
@@ -138,7 +127,7 @@ void FlowSolver::update_boundary_values() {
         case Boundary::Slip: {
           const Eigen::Vector3d n = S.normalized();
           ub = uP - uP.dot(n) * n;
-          bflux_[f] = bgflux_[f];
+          bflux_[f] = motion_.bflux[f];
           break;
         }
         default:
@@ -158,64 +147,9 @@ void FlowSolver::gradient(const std::vector<double>& phi, const std::vector<doub
 }
 
 void FlowSolver::move_grid(double dt, const mesh::Grid& grid) {
-  // Old geometry, new geometry, grid fluxes G and the GCL update of J (METHOD.md §4).
-  const auto before = mesh_.points;
-  const auto area_before = mesh_.area;
-  const auto barea_before = mesh_.boundary_area;
-  mesh_.update_geometry(grid);
-  const bool second = second_order() && have_old2_;
-  auto quad = [](const std::vector<Eigen::Vector3d>& pts, const std::array<std::size_t, 4>& ids) {
-    return std::array<Eigen::Vector3d, 4>{pts[ids[0]], pts[ids[1]], pts[ids[2]], pts[ids[3]]};
-  };
-  auto grid_flux = [&](const std::array<std::size_t, 4>& ids, const Eigen::Vector3d& S_old, const Eigen::Vector3d& S_new,
-                       double& half_old) {
-    const auto a = quad(before, ids), b = quad(mesh_.points, ids);
-    const Eigen::Vector3d xdot = face_velocity(a, b, dt);
-    switch (settings_.gcl) {
-      case Gcl::FirstOrderImplicit:
-      case Gcl::NewGridVolume:
-        return xdot.dot(S_new);
-      case Gcl::FirstOrderAveraged:
-        return xdot.dot(0.5 * (S_old + S_new));
-      case Gcl::SecondOrderImplicit: {
-        if (!second) return xdot.dot(S_new);
-        const auto c = quad(points_old2_, ids);
-        // BDF2 grid velocity (3 x^{n+1} - 4 x^n + x^{n-1}) / (2 dt) at the face centre.
-        Eigen::Vector3d v = Eigen::Vector3d::Zero();
-        for (int q = 0; q < 4; ++q) v += 0.25 * (3 * b[static_cast<std::size_t>(q)] - 4 * a[static_cast<std::size_t>(q)] + c[static_cast<std::size_t>(q)]) / (2 * dt);
-        return v.dot(S_new);
-      }
-      case Gcl::SecondOrderAveraged: {
-        const double half = xdot.dot(0.5 * (S_old + S_new));
-        const double g = second ? 1.5 * half - 0.5 * half_old : half;
-        half_old = half;
-        return g;
-      }
-    }
-    return 0.0;
-  };
-  for (std::size_t f = 0; f < mesh_.faces(); ++f)
-    gflux_[f] = grid_flux(mesh_.face_points[f], area_before[f], mesh_.area[f], gflux_half_old_[f]);
-  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
-    bgflux_[f] = grid_flux(mesh_.boundary_points[f], barea_before[f], mesh_.boundary_area[f], bgflux_half_old_[f]);
-    bgrid_velocity_[f] = face_velocity(quad(before, mesh_.boundary_points[f]), quad(mesh_.points, mesh_.boundary_points[f]), dt);
-  }
-  // dJ/dt = sum of outward grid fluxes.
-  std::vector<double> G(mesh_.cells(), 0.0);
-  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-    G[static_cast<std::size_t>(mesh_.owner[f])] += gflux_[f];
-    G[static_cast<std::size_t>(mesh_.neighbour[f])] -= gflux_[f];
-  }
-  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) G[static_cast<std::size_t>(mesh_.boundary_owner[f])] += bgflux_[f];
-  for (std::size_t c = 0; c < mesh_.cells(); ++c) {
-    if (settings_.gcl == Gcl::NewGridVolume)
-      J_[c] = mesh_.volume[c];
-    else if (second)
-      J_[c] = (4 * J_old_[c] - J_old2_[c] + 2 * dt * G[c]) / 3.0;
-    else
-      J_[c] = J_old_[c] + dt * G[c];
-  }
-  points_old2_ = before;
+  motion_.move(mesh_, grid, dt, second_order() && have_old2_);
+  const auto& area_before = motion_.area_before;
+  const auto& barea_before = motion_.barea_before;
   // Carry the fluxes over to the new face areas (their Rhie-Chow part unchanged), so that
   // the momentum predictor sees fluxes of one geometry: u . (S^{n+1} - S^n) added.
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
@@ -247,7 +181,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     const Eigen::Vector3d& d = mesh_.delta[f];
     const double k = S.squaredNorm() / S.dot(d);
     double D = mu * k;
-    const double m = rho * (flux_[f] - gflux_[f]);
+    const double m = rho * (flux_[f] - motion_.flux[f]);
     const double w = mesh_.weight[f];
     if (settings_.convection == Convection::Central || (settings_.convection == Convection::Hybrid && std::abs(m) < 2.0 * D)) {
       A_.diag[o] += m * w;
@@ -306,7 +240,7 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     const Eigen::Vector3d& S = mesh_.boundary_area[f];
     const Eigen::Vector3d d = mesh_.boundary_centre[f] - mesh_.centre[P];
-    const double m = rho * (bflux_[f] - bgflux_[f]);
+    const double m = rho * (bflux_[f] - motion_.bflux[f]);
     if (fixed_pressure_[f]) {  // outlet: zero-gradient velocity
       A_.diag[P] += std::max(m, 0.0);
       for (int c = 0; c < 3; ++c) source_[c][P] -= std::min(m, 0.0) * u_[c][P];
@@ -329,10 +263,10 @@ void FlowSolver::assemble_momentum(double dt, bool relax) {
     const bool bdf2 = second_order() && have_old2_;
 #pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
-      A_.diag[c] += (bdf2 ? 1.5 : 1.0) * rho * J_[c] / dt;
+      A_.diag[c] += (bdf2 ? 1.5 : 1.0) * rho * motion_.J[c] / dt;
       for (int q = 0; q < 3; ++q)
-        source_[q][c] += bdf2 ? rho * (2.0 * J_old_[c] * u_old_[q][c] - 0.5 * J_old2_[c] * u_old2_[q][c]) / dt
-                              : rho * J_old_[c] * u_old_[q][c] / dt;
+        source_[q][c] += bdf2 ? rho * (2.0 * motion_.J_old[c] * u_old_[q][c] - 0.5 * motion_.J_old2[c] * u_old2_[q][c]) / dt
+                              : rho * motion_.J_old[c] * u_old_[q][c] / dt;
     }
     time_coefficient_ = bdf2 ? 2.0 : 1.0;
     time_coefficient_old_ = bdf2 ? -0.5 : 0.0;
@@ -471,8 +405,8 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
     const bool unsteady = transient();
 #pragma omp parallel for schedule(static) if (N >= kParallelCells)
     for (std::size_t c = 0; c < N; ++c) {
-      c1[c] = unsteady ? time_coefficient_ * rho * J_old_[c] / dt : 0.0;
-      c2[c] = unsteady ? time_coefficient_old_ * rho * J_old2_[c] / dt : 0.0;
+      c1[c] = unsteady ? time_coefficient_ * rho * motion_.J_old[c] / dt : 0.0;
+      c2[c] = unsteady ? time_coefficient_old_ * rho * motion_.J_old2[c] / dt : 0.0;
       cr[c] = relax ? (1 - settings_.relax_velocity) * A_.diag[c] : 0.0;
     }
     for (int q = 0; q < 3; ++q) {
@@ -644,15 +578,15 @@ double FlowSolver::continuity_error() const {
 double FlowSolver::courant(double dt, std::size_t* where) const {
   std::vector<double> out(mesh_.cells(), 0.0);
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-    const double F = std::abs(flux_[f] - gflux_[f]);
+    const double F = std::abs(flux_[f] - motion_.flux[f]);
     out[static_cast<std::size_t>(mesh_.owner[f])] += F;
     out[static_cast<std::size_t>(mesh_.neighbour[f])] += F;
   }
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
-    out[static_cast<std::size_t>(mesh_.boundary_owner[f])] += std::abs(bflux_[f] - bgflux_[f]);
+    out[static_cast<std::size_t>(mesh_.boundary_owner[f])] += std::abs(bflux_[f] - motion_.bflux[f]);
   double c = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const double ci = 0.5 * out[i] * dt / J_[i];
+    const double ci = 0.5 * out[i] * dt / motion_.J[i];
     if (ci > c || !std::isfinite(ci)) {
       c = ci;
       if (where) *where = i;
@@ -670,8 +604,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   have_old2_ = steps_ > 0;
   std::swap(u_old2_, u_old_);
   u_old_ = u_;
-  std::swap(J_old2_, J_old_);
-  J_old_ = J_;
+  motion_.shift();
   std::swap(flux_old2_, flux_old_);
   flux_old_ = flux_;
   std::swap(area_old2_, area_old_);
@@ -683,12 +616,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   if (new_grid) {
     move_grid(dt, *new_grid);
   } else {
-    std::fill(gflux_.begin(), gflux_.end(), 0.0);
-    std::fill(bgflux_.begin(), bgflux_.end(), 0.0);
-    std::fill(bgrid_velocity_.begin(), bgrid_velocity_.end(), Eigen::Vector3d::Zero());
-    std::fill(gflux_half_old_.begin(), gflux_half_old_.end(), 0.0);  // a resting step's half-step grid flux
-    std::fill(bgflux_half_old_.begin(), bgflux_half_old_.end(), 0.0);
-    points_old2_ = mesh_.points;
+    motion_.rest(mesh_);
   }
   update_boundary_values();
   StepStats s;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
 #include "partita/fluid/multigrid.hpp"
 #include "partita/mesh/grid.hpp"
@@ -31,7 +32,6 @@ enum class Algorithm { Simple, Piso };
 enum class Convection { Upwind, Hybrid, VanLeer, Central };  // Central: linear interpolation (unbounded)
 enum class Interpolation { RhieChow, TimeStepIndependent };
 enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle
-enum class Gcl { FirstOrderImplicit, FirstOrderAveraged, SecondOrderImplicit, SecondOrderAveraged, NewGridVolume };
 
 // Boundary data of one patch: the velocity of a lid, inlet or far field, the pressure of
 // an outlet or far field. Walls move with the grid.
@@ -88,7 +88,7 @@ class FlowSolver {
   double pressure(std::size_t cell) const { return p_[cell]; }
   const std::vector<double>& pressure() const { return p_; }
   const std::vector<double>& flux() const { return flux_; }
-  const std::vector<double>& volumes() const { return J_; }
+  const std::vector<double>& volumes() const { return motion_.J; }
   // Pressure and viscous force of the fluid on a patch [N] (p is the static pressure, not
   // divided by the density; viscosity is the dynamic viscosity).
   Eigen::Vector3d patch_force(const std::string& patch) const;
@@ -110,13 +110,13 @@ class FlowSolver {
   // step before: the previous face areas, the grid before, the half-step grid fluxes.
   template <typename Self>
   static auto checkpoint_fields(Self& s) {
-    return std::vector{&s.u_[0], &s.u_[1],  &s.u_[2],         &s.u_old_[0], &s.u_old_[1],        &s.u_old_[2], &s.p_,
-                       &s.J_,    &s.J_old_, &s.flux_,         &s.flux_old_, &s.bflux_,           &s.gflux_half_old_,
-                       &s.bgflux_half_old_};
+    return std::vector{&s.u_[0],        &s.u_[1],           &s.u_[2],  &s.u_old_[0], &s.u_old_[1],
+                       &s.u_old_[2],     &s.p_,              &s.motion_.J, &s.motion_.J_old, &s.flux_,
+                       &s.flux_old_,     &s.bflux_,          &s.motion_.half_old, &s.motion_.bhalf_old};
   }
   template <typename Self>
   static auto checkpoint_vectors(Self& s) {
-    return std::vector{&s.area_old_, &s.points_old2_};
+    return std::vector{&s.area_old_, &s.motion_.points_old2};
   }
   void move_grid(double dt, const mesh::Grid& grid);
   void update_boundary_values();
@@ -131,21 +131,19 @@ class FlowSolver {
   double continuity_error() const;
   double courant(double dt, std::size_t* where = nullptr) const;
   bool transient() const { return !steady_; }
-  bool second_order() const { return settings_.gcl == Gcl::SecondOrderImplicit || settings_.gcl == Gcl::SecondOrderAveraged; }
+  bool second_order() const { return motion_.second_order(); }
 
   FvMesh mesh_;
   FlowSettings settings_;
+  GridMotion motion_;  // grid fluxes and the GCL volumes J
   bool steady_ = false;
   std::size_t steps_ = 0;
   // Fields (cells) and their previous time levels.
   std::array<std::vector<double>, 3> u_, u_old_, u_old2_, u_prev_, hbya_;
   std::vector<double> p_, p_prev_;
-  std::vector<double> J_, J_old_, J_old2_;
   // Face fluxes: absolute volume flux u.S (interior and boundary), grid flux G.
-  std::vector<double> flux_, flux_old_, flux_old2_, flux_prev_, bflux_, gflux_, bgflux_, gflux_half_old_, bgflux_half_old_;
+  std::vector<double> flux_, flux_old_, flux_old2_, flux_prev_, bflux_;
   std::vector<Eigen::Vector3d> area_old_, area_old2_;
-  std::vector<Eigen::Vector3d> bgrid_velocity_;  // boundary-face grid velocity (moving walls)
-  std::vector<Eigen::Vector3d> points_old_, points_old2_;
   // Boundary values per boundary face.
   std::array<std::vector<double>, 3> ub_;
   std::vector<double> pb_;
