@@ -8,6 +8,7 @@
 #include "partita/fluid/compressible/gas_solver.hpp"
 #include "partita/mesh/generators.hpp"
 #include "cavity.hpp"
+#include "moving_grid.hpp"
 #include "riemann.hpp"
 
 namespace partita::fluid {
@@ -306,6 +307,48 @@ TEST(Nozzle, NormalShockStandsWhereTheExitPressurePutsIt) {
               "exit Mach %.4f (exact %.4f)\n",
               pe, r.steps, r.change, found, xs, M1, r.mach.back(), Me);
   EXPECT_NEAR(found, xs, 0.02 * kNozzleLength);
+}
+
+TEST(GeometricConservation, UniformFlowAtMach08StaysUniformOnAnArbitrarilyMovingGrid) {
+  // A uniform stream at Mach 0.8 through a skewed box of far-field faces whose interior
+  // points move arbitrarily every step: uniform to round-off with each GCL scheme (BDF2
+  // with the second-order ones), not when J is taken from the new grid.
+  const mesh::Grid ref = testing::far_field_box({2, 1, 1});
+  const double T0 = 300, p0 = 1e5, c0 = std::sqrt(1.4 * 287.05 * T0);
+  const Eigen::Vector3d u0 = 0.8 * c0 * Eigen::Vector3d(1.0, 0.4, -0.2).normalized();
+  std::printf("scheme                       largest |u - u0| / |u0|, |p - p0| / p0 after 8 steps\n");
+  for (auto scheme : {Gcl::FirstOrderImplicit, Gcl::FirstOrderAveraged, Gcl::SecondOrderImplicit, Gcl::SecondOrderAveraged,
+                      Gcl::NewGridVolume}) {
+    GasSettings s;
+    s.gcl = scheme;
+    s.time_scheme = scheme == Gcl::SecondOrderImplicit || scheme == Gcl::SecondOrderAveraged ? TimeScheme::Bdf2 : TimeScheme::BackwardEuler;
+    s.inviscid = true;
+    s.outer_iterations = 4;
+    s.outer_tolerance = 1e-14;
+    s.momentum_solver = s.energy_solver = s.pressure_solver = {1e-15, 0.0, 1000};
+    s.patches["far-field"] = {GasCondition::FarField, u0, p0, T0};
+    GasSolver solver(ref, s);
+    solver.set_uniform(u0, p0, T0);
+    const double dt = 1e-4;  // acoustic Courant number about 3
+    for (int n = 1; n <= 8; ++n) {
+      const mesh::Grid g = testing::moved(ref, n);
+      solver.step(dt, &g);
+    }
+    double du = 0, dp = 0;
+    for (std::size_t c = 0; c < solver.mesh().cells(); ++c) {
+      du = std::max(du, (solver.velocity(c) - u0).norm() / u0.norm());
+      dp = std::max(dp, std::abs(solver.fields().p[c] - p0) / p0);
+    }
+    const char* names[] = {"first-order implicit", "first-order time-averaged", "second-order implicit",
+                           "second-order time-averaged", "J from the new grid (no GCL)"};
+    std::printf("%-28s %.3e %.3e\n", names[static_cast<int>(scheme)], du, dp);
+    if (scheme == Gcl::NewGridVolume) {
+      EXPECT_GT(du + dp, 1e-6);
+    } else {
+      EXPECT_LT(du, 1e-12);
+      EXPECT_LT(dp, 1e-12);
+    }
+  }
 }
 
 TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {

@@ -8,20 +8,14 @@
 
 #include "partita/fluid/flow_solver.hpp"
 #include "partita/mesh/generators.hpp"
+#include "moving_grid.hpp"
 
 namespace partita::fluid {
 namespace {
 using mesh::Boundary;
+using testing::far_field_box;
+using testing::moved;
 
-mesh::Grid far_field_box(std::array<int, 3> blocks) {
-  mesh::BoxSpec box;
-  box.points = {13, 11, 9};
-  box.lengths = {1.2, 1.0, 0.8};
-  box.skew_degrees = 20;
-  box.blocks = blocks;
-  for (auto& f : box.faces) f = {Boundary::FarField, ""};
-  return mesh::box_grid(box);
-}
 
 TEST(FvMesh, CellsAreClosedAndInterfacesBecomeInteriorFaces) {
   const auto g1 = far_field_box({1, 1, 1}), g4 = far_field_box({2, 2, 1});
@@ -328,19 +322,6 @@ TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
   omp_set_num_threads(1);
 }
 
-// A grid whose interior points move arbitrarily every step (boundary fixed).
-mesh::Grid moved(const mesh::Grid& ref, int step) {
-  mesh::Grid g = ref;
-  for (auto& b : g.blocks)
-    for (auto& p : b.points) {
-      const double x = p.x(), y = p.y(), z = p.z();
-      const double bump = std::sin(M_PI * x / 1.2 + 0.4 * y) * std::sin(M_PI * y) * std::sin(M_PI * z / 0.8) *
-                          std::sin(M_PI * (x - 0.36397 * y) / 1.2);  // zero on the box faces (skew 20 deg)
-      const double s = 0.03 * std::sin(0.7 * step + 0.3) * bump;
-      p += Eigen::Vector3d(s, 0.7 * s, -0.5 * s);
-    }
-  return g;
-}
 
 TEST(GeometricConservation, UniformFlowStaysUniformOnAnArbitrarilyMovingGrid) {
   const mesh::Grid ref = far_field_box({2, 1, 1});

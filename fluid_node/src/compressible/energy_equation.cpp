@@ -71,13 +71,22 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   }
   if (!q.time.steady) {
     const double dt = q.time.dt;
+    const GridMotion& g = q.motion;
     for (std::size_t c = 0; c < N; ++c) {
-      const double V = mesh.volume[c];
       // d(rho H J)/dt less H d(rho J)/dt, as for momentum.
-      A_.diag[c] -= (q.time.a1 * q.old.rho[c] + q.time.a2 * q.old2.rho[c]) * V / dt;
-      source_[c] -= (q.time.a1 * q.old.rho[c] * q.old.H[c] + q.time.a2 * q.old2.rho[c] * q.old2.H[c]) * V / dt;
-      source_[c] += (q.time.a0 * now.p[c] + q.time.a1 * q.old.p[c] + q.time.a2 * q.old2.p[c]) * V / dt;
+      A_.diag[c] -= (q.time.a1 * q.old.rho[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * g.J_old2[c]) / dt;
+      source_[c] -= (q.time.a1 * q.old.rho[c] * q.old.H[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * q.old2.H[c] * g.J_old2[c]) / dt;
+      source_[c] += (q.time.a0 * now.p[c] * g.J[c] + q.time.a1 * q.old.p[c] * g.J_old[c] + q.time.a2 * q.old2.p[c] * g.J_old2[c]) / dt;
     }
+    // The work of the moving faces, sum p_f G_f (the total energy flux through a face
+    // moving with the grid is rho E (u - x') + p u = rho H (u - x') + p x').
+    for (std::size_t f = 0; f < F; ++f) {
+      if (g.flux[f] == 0.0) continue;
+      const double w = interpolate(mesh, now.p, f) * g.flux[f];
+      source_[static_cast<std::size_t>(mesh.owner[f])] -= w;
+      source_[static_cast<std::size_t>(mesh.neighbour[f])] += w;
+    }
+    for (std::size_t f = 0; f < B; ++f) source_[static_cast<std::size_t>(mesh.boundary_owner[f])] -= bs.p[f] * g.bflux[f];
   }
   if (relax < 1.0)
     for (std::size_t c = 0; c < N; ++c) {

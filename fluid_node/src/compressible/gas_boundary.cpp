@@ -117,7 +117,7 @@ GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : sett
       throw std::runtime_error(fmt::format("compressible flow solver: no patch named '{}' (nor of that kind) in the grid", name));
 }
 
-void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryState& b) const {
+void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotion& motion, GasBoundaryState& b) const {
   const Gas& gas = settings_->gas;
   const double g = gas.gamma, cp = gas.cp();
   const std::size_t B = mesh.boundary_faces();
@@ -159,15 +159,15 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryStat
       FaceFlow flow = FaceFlow::Closed;
       double dm_dp = 0.0;
       switch (condition) {
-        case GasCondition::SlipWall:
-          ub = uP - uP.dot(n) * n;
+        case GasCondition::SlipWall:  // the gas's tangential velocity, the wall's normal one
+          ub = uP - uP.dot(n) * n + motion.bvelocity[f].dot(n) * n;
           break;
-        case GasCondition::AdiabaticWall:
-          ub = v.velocity - v.velocity.dot(n) * n;  // a lid slides along itself
+        case GasCondition::AdiabaticWall:  // with the grid, and a lid sliding along itself
+          ub = motion.bvelocity[f] + v.velocity - v.velocity.dot(n) * n;
           b.no_slip[f] = 1;
           break;
         case GasCondition::IsothermalWall:
-          ub = v.velocity - v.velocity.dot(n) * n;
+          ub = motion.bvelocity[f] + v.velocity - v.velocity.dot(n) * n;
           Tb = v.temperature;
           b.no_slip[f] = 1;
           b.fixed_temperature[f] = 1;
@@ -256,7 +256,7 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, GasBoundaryStat
       b.rho[f] = gas.density(pb, Tb);
       for (int c = 0; c < 3; ++c) b.u[c][f] = ub(c);
       b.H[f] = cp * Tb + 0.5 * ub.squaredNorm();
-      b.mflux[f] = flow == FaceFlow::Inflow ? b.rho[f] * ub.dot(S) : 0.0;
+      b.mflux[f] = flow == FaceFlow::Inflow ? b.rho[f] * (ub.dot(S) - motion.bflux[f]) : 0.0;
       b.dmflux_dp[f] = dm_dp;
     }
   }

@@ -12,13 +12,16 @@
 namespace partita::fluid {
 
 GasSolver::GasSolver(const mesh::Grid& grid, GasSettings settings)
-    : mesh_(grid), settings_(std::move(settings)), boundary_(mesh_, settings_) {
+    : mesh_(grid), settings_(std::move(settings)), motion_(mesh_, settings_.gcl), boundary_(mesh_, settings_) {
   settings_.gas.check();
   if (settings_.threads < 1) throw std::runtime_error("compressible flow solver: threads must be at least 1");
   if (settings_.outer_iterations < 1 || settings_.correctors < 1)
     throw std::runtime_error("compressible flow solver: outer iterations and correctors must be at least 1");
   if (settings_.convection != Convection::Upwind && settings_.convection != Convection::VanLeer)
     throw std::runtime_error("compressible flow solver: convection must be upwind or van Leer");
+  if (settings_.gcl != Gcl::NewGridVolume && motion_.second_order() != (settings_.time_scheme == TimeScheme::Bdf2))
+    throw std::runtime_error("compressible flow solver: the GCL scheme must be of the time scheme's order (a first-order one with "
+                             "backward Euler, a second-order one with BDF2)");
   now_.resize(mesh_.cells(), mesh_.faces(), mesh_.boundary_faces());
   old_ = old2_ = prev_ = now_;
 }
@@ -57,7 +60,24 @@ void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d
   steps_ = 0;
 }
 
-void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, bstate_); }
+void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, motion_, bstate_); }
+
+void GasSolver::move_grid(double dt, const mesh::Grid& grid) {
+  motion_.move(mesh_, grid, dt, motion_.second_order() && steps_ > 0);
+  // Every level's face volume fluxes carried to the new face areas with its own velocity,
+  // u_f . (S^{n+1} - S^n), so that the momentum interpolation compares fluxes of one
+  // geometry (the level before last was carried to S^n in the step before).
+  for (GasFields* level : {&now_, &old_, &old2_}) {
+    for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+      const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
+      const double w = mesh_.weight[f];
+      level->vflux[f] += (w * level->velocity(o) + (1 - w) * level->velocity(n)).dot(mesh_.area[f] - motion_.area_before[f]);
+    }
+    for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
+      level->bvflux[f] += level->velocity(static_cast<std::size_t>(mesh_.boundary_owner[f]))
+                              .dot(mesh_.boundary_area[f] - motion_.barea_before[f]);
+  }
+}
 
 GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
   // SIMPLE or PISO inside the step (seed Figure 3-3, eqs 3-68 ... 3-79): momentum with
@@ -65,7 +85,7 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
   // again until the residuals fall below the tolerance.
   const double au = simple ? settings_.relax_velocity : 1.0, ap = simple ? settings_.relax_pressure : 1.0,
                ae = simple ? settings_.relax_energy : 1.0;
-  const GasLevels levels{now_, old_, old2_, prev_, bstate_, time_};
+  const GasLevels levels{now_, old_, old2_, prev_, bstate_, time_, motion_};
   GasStepStats s;
   CorrectionResult last;
   for (s.iterations = 1; s.iterations <= max_outer; ++s.iterations) {
@@ -100,11 +120,16 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
   return s;
 }
 
-GasStepStats GasSolver::step(double dt) {
+GasStepStats GasSolver::step(double dt, const mesh::Grid* new_grid) {
   if (!(dt > 0)) throw std::runtime_error("compressible flow solver: time step must be positive");
   omp_set_num_threads(settings_.threads);
   std::swap(old2_, old_);
   old_ = now_;
+  motion_.shift();
+  if (new_grid)
+    move_grid(dt, *new_grid);
+  else
+    motion_.rest(mesh_);
   const bool bdf2 = settings_.time_scheme == TimeScheme::Bdf2 && steps_ > 0;
   time_ = bdf2 ? TimeDerivative{false, dt, 1.5, -2.0, 0.5} : TimeDerivative{false, dt, 1.0, -1.0, 0.0};
   if (!bdf2) old2_ = old_;
@@ -126,18 +151,18 @@ double GasSolver::mach(std::size_t c) const { return now_.velocity(c).norm() / s
 
 double GasSolver::courant_number(double dt, bool acoustic, std::size_t* where) const {
   std::vector<double> out(mesh_.cells(), 0.0);
-  auto add = [&](std::size_t c, double U, const Eigen::Vector3d& S) {
+  auto add = [&](std::size_t c, double U, const Eigen::Vector3d& S) {  // U relative to the grid
     out[c] += std::abs(U) + (acoustic ? settings_.gas.sound_speed(now_.T[c]) * S.norm() : 0.0);
   };
   for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-    add(static_cast<std::size_t>(mesh_.owner[f]), now_.vflux[f], mesh_.area[f]);
-    add(static_cast<std::size_t>(mesh_.neighbour[f]), now_.vflux[f], mesh_.area[f]);
+    add(static_cast<std::size_t>(mesh_.owner[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]);
+    add(static_cast<std::size_t>(mesh_.neighbour[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]);
   }
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
-    add(static_cast<std::size_t>(mesh_.boundary_owner[f]), now_.bvflux[f], mesh_.boundary_area[f]);
+    add(static_cast<std::size_t>(mesh_.boundary_owner[f]), now_.bvflux[f] - motion_.bflux[f], mesh_.boundary_area[f]);
   double c = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const double ci = 0.5 * out[i] * dt / mesh_.volume[i];
+    const double ci = 0.5 * out[i] * dt / motion_.J[i];
     if (ci > c) {
       c = ci;
       if (where) *where = i;

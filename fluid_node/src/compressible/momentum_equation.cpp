@@ -73,8 +73,8 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
   if (!q.time.steady) {
     const double dt = q.time.dt;
     for (std::size_t c = 0; c < N; ++c) {
-      c1_[c] = -q.time.a1 * q.old.rho[c] * mesh.volume[c] / dt;
-      c2_[c] = -q.time.a2 * q.old2.rho[c] * mesh.volume[c] / dt;
+      c1_[c] = -q.time.a1 * q.old.rho[c] * q.motion.J_old[c] / dt;
+      c2_[c] = -q.time.a2 * q.old2.rho[c] * q.motion.J_old2[c] / dt;
       A_.diag[c] += c1_[c] + c2_[c];
       for (int k = 0; k < 3; ++k)
         source_[static_cast<std::size_t>(k)][c] += c1_[c] * q.old.u[static_cast<std::size_t>(k)][c] + c2_[c] * q.old2.u[static_cast<std::size_t>(k)][c];

@@ -74,6 +74,9 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     U_[f] = U;
     D_[f] = rAtf * k;
   }
+  // Relative to the grid: F = U - G drives the mass flux and its upwinding.
+  const GridMotion& g = q.motion;
+  for (std::size_t f = 0; f < F; ++f) U_[f] -= g.flux[f];
   bU_.assign(B, 0.0);
   bD_.assign(B, 0.0);
   for (std::size_t f = 0; f < B; ++f) {
@@ -81,6 +84,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     const Eigen::Vector3d& S = mesh.boundary_area[f];
     switch (bs.flow[f]) {
       case FaceFlow::Closed:
+        bU_[f] = g.bflux[f];  // the wall moves with the grid
         break;
       case FaceFlow::Inflow:
         bU_[f] = Eigen::Vector3d(bs.u[0][f], bs.u[1][f], bs.u[2][f]).dot(S);
@@ -95,6 +99,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         bU_[f] = now.velocity(P).dot(S);
         break;
     }
+    bU_[f] -= g.bflux[f];
   }
   // Face densities, upwind with the bounded second-order correction.
   gauss_gradient(mesh, now.rho, bs.rho, grho_);
@@ -130,9 +135,9 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   }
   if (!q.time.steady)
     for (std::size_t c = 0; c < N; ++c) {
-      const double V = mesh.volume[c];
-      rhs_[c] -= (q.time.a0 * now.rho[c] + q.time.a1 * q.old.rho[c] + q.time.a2 * q.old2.rho[c]) * V / q.time.dt;
-      scale[c] += q.time.a0 * now.rho[c] * V / q.time.dt;
+      rhs_[c] -= (q.time.a0 * now.rho[c] * g.J[c] + q.time.a1 * q.old.rho[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * g.J_old2[c]) /
+                 q.time.dt;
+      scale[c] += q.time.a0 * now.rho[c] * g.J[c] / q.time.dt;
     }
   CorrectionResult result;
   double imbalance = 0, total = 0;
@@ -179,7 +184,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     }
   }
   if (!q.time.steady)
-    for (std::size_t c = 0; c < N; ++c) L_.diag[c] += q.time.a0 * psi(c) * mesh.volume[c] / q.time.dt;
+    for (std::size_t c = 0; c < N; ++c) L_.diag[c] += q.time.a0 * psi(c) * g.J[c] / q.time.dt;
   pc_.assign(N, 0.0);
   const auto r = solve_bicgstab_dilu(L_, pc_, rhs_, s.pressure_solver);
   if (!std::isfinite(r.final_residual))
@@ -192,26 +197,28 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     const double dp = pc_[n] - pc_[o];
     const double up = U_[f] >= 0 ? psi(o) * pc_[o] : psi(n) * pc_[n];
     now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp) + up * U_[f];
-    now.vflux[f] = U_[f] - D_[f] * dp;
+    now.vflux[f] = U_[f] + g.flux[f] - D_[f] * dp;  // absolute
   }
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     switch (bs.flow[f]) {
       case FaceFlow::Closed:
         now.bmflux[f] = 0.0;
-        now.bvflux[f] = 0.0;
+        now.bvflux[f] = g.bflux[f];
         break;
       case FaceFlow::Inflow:
         now.bmflux[f] = bs.mflux[f] + bs.dmflux_dp[f] * pc_[P];
-        now.bvflux[f] = bU_[f];
+        now.bvflux[f] = bU_[f] + g.bflux[f];
         break;
-      case FaceFlow::FixedPressure:
-        now.bvflux[f] = bU_[f] + bD_[f] * pc_[P];
-        now.bmflux[f] = brho_[f] * now.bvflux[f] + (bU_[f] > 0 ? psi(P) * pc_[P] * bU_[f] : 0.0);
+      case FaceFlow::FixedPressure: {
+        const double F_b = bU_[f] + bD_[f] * pc_[P];  // relative
+        now.bmflux[f] = brho_[f] * F_b + (bU_[f] > 0 ? psi(P) * pc_[P] * bU_[f] : 0.0);
+        now.bvflux[f] = F_b + g.bflux[f];
         break;
+      }
       case FaceFlow::Extrapolated:
-        now.bvflux[f] = bU_[f];
         now.bmflux[f] = (brho_[f] + psi(P) * pc_[P]) * bU_[f];
+        now.bvflux[f] = bU_[f] + g.bflux[f];
         break;
     }
   }

@@ -13,6 +13,7 @@
 
 #include "partita/fluid/compressible/gas_fields.hpp"
 #include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
 
 namespace partita::fluid {
@@ -26,6 +27,7 @@ struct GasLevels {
   const GasFields& prev;
   const GasBoundaryState& boundary;
   const TimeDerivative& time;
+  const GridMotion& motion;  // J^{n+1}, J^n, J^{n-1} and the grid fluxes G
 };
 
 class MomentumEquation {

@@ -8,6 +8,7 @@
 
 #include "partita/fluid/compressible/gas_fields.hpp"
 #include "partita/fluid/fv_mesh.hpp"
+#include "partita/fluid/grid_motion.hpp"
 
 namespace partita::fluid {
 
@@ -15,7 +16,8 @@ class GasBoundary {
  public:
   // Checks every patch has what its condition needs; errors name the patch.
   GasBoundary(const FvMesh& mesh, const GasSettings& settings);
-  void update(const FvMesh& mesh, const GasFields& fields, GasBoundaryState& state) const;
+  // Walls move with the grid (motion's boundary velocities); mass fluxes are relative to it.
+  void update(const FvMesh& mesh, const GasFields& fields, const GridMotion& motion, GasBoundaryState& state) const;
   GasCondition condition(std::size_t patch) const { return conditions_[patch]; }
 
  private:

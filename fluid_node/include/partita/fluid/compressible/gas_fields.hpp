@@ -11,6 +11,7 @@
 
 #include "partita/fluid/compressible/gas.hpp"
 #include "partita/fluid/flow_solver.hpp"
+#include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
 
 namespace partita::fluid {
@@ -57,6 +58,9 @@ struct GasSettings {
   Convection convection = Convection::VanLeer;  // of momentum, energy and the face density: Upwind or VanLeer
   Interpolation interpolation = Interpolation::TimeStepIndependent;
   TimeScheme time_scheme = TimeScheme::BackwardEuler;
+  // Moving grids: the GCL scheme (METHOD.md §4); a first-order one with backward Euler, a
+  // second-order one with BDF2 (the constructor checks).
+  Gcl gcl = Gcl::FirstOrderImplicit;
   SolverControl momentum_solver{1e-14, 1e-3, 200}, energy_solver{1e-14, 1e-3, 200}, pressure_solver{1e-14, 1e-4, 1000};
   int threads = 1;
   // By patch name, or by kind ("far-field", "inlet", ...) for every patch of that kind

@@ -41,13 +41,15 @@ class GasSolver {
   void set_uniform(const Eigen::Vector3d& velocity, double pressure, double temperature);
   // Initial state from a function of the cell centre (face fluxes interpolated from it).
   void set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field);
-  GasStepStats step(double dt);
+  // One time step of size dt; with new_grid the grid moves to it during the step.
+  GasStepStats step(double dt, const mesh::Grid* new_grid = nullptr);
   // Steady: no time derivative, SIMPLE with the settings' relaxation until the residuals
   // fall below tolerance.
   GasStepStats solve_steady(int max_iterations, double tolerance);
 
   const FvMesh& mesh() const { return mesh_; }
   const GasFields& fields() const { return now_; }
+  const std::vector<double>& volumes() const { return motion_.J; }  // the GCL's cell volumes
   const GasSettings& settings() const { return settings_; }
   Eigen::Vector3d velocity(std::size_t cell) const { return now_.velocity(cell); }
   double mach(std::size_t cell) const;
@@ -63,8 +65,11 @@ class GasSolver {
   void refresh_boundary();
   const Patch& patch(const std::string& name) const;
 
+  void move_grid(double dt, const mesh::Grid& grid);
+
   FvMesh mesh_;
   GasSettings settings_;
+  GridMotion motion_;
   GasBoundary boundary_;
   GasBoundaryState bstate_;
   GasFields now_, old_, old2_, prev_;

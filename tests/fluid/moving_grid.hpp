@@ -1,0 +1,34 @@
+#pragma once
+// Shared by the flow-solver tests: a skewed box with far-field faces, and the arbitrary
+// motion of its interior points the GCL tests move it by.
+#include <cmath>
+
+#include "partita/mesh/generators.hpp"
+
+namespace partita::fluid::testing {
+
+inline mesh::Grid far_field_box(std::array<int, 3> blocks) {
+  mesh::BoxSpec box;
+  box.points = {13, 11, 9};
+  box.lengths = {1.2, 1.0, 0.8};
+  box.skew_degrees = 20;
+  box.blocks = blocks;
+  for (auto& f : box.faces) f = {mesh::Boundary::FarField, ""};
+  return mesh::box_grid(box);
+}
+
+// A grid whose interior points move arbitrarily every step (boundary fixed).
+inline mesh::Grid moved(const mesh::Grid& ref, int step) {
+  mesh::Grid g = ref;
+  for (auto& b : g.blocks)
+    for (auto& p : b.points) {
+      const double x = p.x(), y = p.y(), z = p.z();
+      const double bump = std::sin(M_PI * x / 1.2 + 0.4 * y) * std::sin(M_PI * y) * std::sin(M_PI * z / 0.8) *
+                          std::sin(M_PI * (x - 0.36397 * y) / 1.2);  // zero on the box faces (skew 20 deg)
+      const double s = 0.03 * std::sin(0.7 * step + 0.3) * bump;
+      p += Eigen::Vector3d(s, 0.7 * s, -0.5 * s);
+    }
+  return g;
+}
+
+}  // namespace partita::fluid::testing
