@@ -351,6 +351,78 @@ TEST(GeometricConservation, UniformFlowAtMach08StaysUniformOnAnArbitrarilyMoving
   }
 }
 
+// A periodic tube of 64 cells whose interior points oscillate in time, x + A sin(2 pi t /
+// 0.2) sin(2 pi x), carrying an acoustic pulse on a stream at Mach 0.17; the state at t =
+// 0.3 of a run with time step dt.
+std::vector<double> pulse_on_a_moving_grid(double dt, TimeScheme scheme) {
+  mesh::BoxSpec box;
+  box.points = {65, 2, 2};
+  box.lengths = {1.0, 0.05, 0.05};
+  box.faces = {{{Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Slip, ""}, {Boundary::Slip, ""}, {Boundary::Slip, ""},
+                {Boundary::Slip, ""}}};
+  const mesh::Grid ref = mesh::box_grid(box);
+  auto grid_at = [&](double t) {
+    mesh::Grid g = ref;
+    for (auto& b : g.blocks)
+      for (auto& p : b.points) p.x() += 0.01 * std::sin(2 * M_PI * t / 0.2) * std::sin(2 * M_PI * p.x());
+    return g;
+  };
+  GasSettings s;
+  s.gas.R = 1.0;
+  s.inviscid = true;
+  s.time_scheme = scheme;
+  s.gcl = scheme == TimeScheme::Bdf2 ? Gcl::SecondOrderImplicit : Gcl::FirstOrderImplicit;
+  s.outer_iterations = 60;
+  s.outer_tolerance = 1e-11;
+  s.momentum_solver = s.energy_solver = s.pressure_solver = {1e-15, 0.0, 1000};
+  GasSolver solver(ref, s);
+  const double g = 1.4, c = std::sqrt(g), eps = 1e-3;
+  solver.set_state([&](const Eigen::Vector3d& x) {
+    const double a = eps * std::exp(-std::pow((x.x() - 0.5) / 0.08, 2));  // right-running: u' = p' / (rho c)
+    const double p = 1 + a, rho = std::pow(p, 1 / g);
+    return GasCellState{Eigen::Vector3d(0.2 + a / c, 0, 0), p, p / rho};
+  });
+  const int steps = static_cast<int>(std::lround(0.3 / dt));
+  for (int n = 1; n <= steps; ++n) {
+    const mesh::Grid grid = grid_at(n * dt);
+    const auto st = solver.step(dt, &grid);
+    EXPECT_TRUE(st.converged) << "dt " << dt << " step " << n;
+  }
+  std::vector<double> state = solver.fields().p;
+  state.insert(state.end(), solver.fields().u[0].begin(), solver.fields().u[0].end());
+  return state;
+}
+
+TEST(TimeOrder, Bdf2WithTheSecondOrderGclIsSecondOrderOnAMovingGrid) {
+  // Self-convergence in dt on the same grid: the differences between runs of 48, 96, 192
+  // and 384 steps (acoustic Courant numbers 0.75 ... 0.09) and the order from their ratios.
+  std::vector<double> finest;
+  for (const TimeScheme scheme : {TimeScheme::BackwardEuler, TimeScheme::Bdf2}) {
+    std::vector<std::vector<double>> runs;
+    for (const int steps : {48, 96, 192, 384}) runs.push_back(pulse_on_a_moving_grid(0.3 / steps, scheme));
+    std::vector<double> differences;
+    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+      double e = 0;
+      for (std::size_t i = 0; i < runs[k].size(); ++i) e = std::max(e, std::abs(runs[k][i] - runs[k + 1][i]));
+      differences.push_back(e);
+    }
+    const double order1 = std::log2(differences[0] / differences[1]), order2 = std::log2(differences[1] / differences[2]);
+    std::printf("%s: differences %.3e %.3e %.3e; observed order %.2f, %.2f\n",
+                scheme == TimeScheme::Bdf2 ? "BDF2 + second-order GCL" : "backward Euler + first-order GCL", differences[0],
+                differences[1], differences[2], order1, order2);
+    finest.push_back(differences[2]);
+    if (scheme == TimeScheme::Bdf2) {
+      EXPECT_GT(order2, 1.8);  // measured 1.72, 1.88
+    } else {
+      // Measured 0.52, 0.73: still rising to 1 (backward Euler damps the pulse strongly at
+      // these steps).
+      EXPECT_GT(order2, 0.6);
+      EXPECT_LT(order2, 1.2);
+    }
+  }
+  EXPECT_LT(finest[1], 0.2 * finest[0]);
+}
+
 TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   // The Re 100 lid-driven cavity with the lid at Mach 0.05 (R = 1, T = 1, p = 1: rho = 1,
   // c = 1.183), marched to steady state, against Ghia et al. (1982) and against the
