@@ -186,6 +186,73 @@ TEST(TaylorGreen, PeriodicVortexDecaysAsTheExactSolutionWithSecondOrderConvergen
   for (const auto& e : {coarse, fine, skewed_coarse, skewed, split}) EXPECT_LT(e.continuity, 1e-9);
 }
 
+// The Taylor-Green vortex (16 x 16, nu = 0.1) on a grid whose interior points oscillate in
+// time; the velocity at t = 0.5 of a run of the given number of steps, SIMPLE iterated to
+// convergence in every step.
+std::vector<double> taylor_green_on_a_moving_grid(int steps, Gcl gcl) {
+  mesh::BoxSpec box;
+  box.points = {17, 17, 2};
+  box.lengths = {2 * M_PI, 2 * M_PI, 0.1};
+  box.faces = {{{Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  const mesh::Grid ref = mesh::box_grid(box);
+  auto grid_at = [&](double t) {
+    mesh::Grid g = ref;
+    for (auto& b : g.blocks)
+      for (auto& p : b.points) {
+        const double s = 0.1 * std::sin(2 * M_PI * t / 0.4) * std::sin(p.x()) * std::sin(p.y());
+        p += Eigen::Vector3d(s, 0.5 * s, 0);
+      }
+    return g;
+  };
+  FlowSettings s;
+  s.viscosity = 0.1;
+  s.gcl = gcl;  // the second-order schemes bring BDF2
+  s.convection = Convection::Central;
+  s.outer_iterations = 400;
+  s.outer_tolerance = 1e-11;
+  s.relax_velocity = 0.9;
+  s.relax_pressure = 1.0;
+  s.consistent = true;
+  s.pressure_solver = s.momentum_solver = {1e-15, 0.0, 2000};
+  FlowSolver f(ref, s);
+  f.set_velocity([](const Eigen::Vector3d& x) { return Eigen::Vector3d(std::sin(x.x()) * std::cos(x.y()), -std::cos(x.x()) * std::sin(x.y()), 0); });
+  const double dt = 0.5 / steps;
+  for (int n = 1; n <= steps; ++n) {
+    const mesh::Grid g = grid_at(n * dt);
+    EXPECT_TRUE(f.step(dt, &g).converged) << steps << " steps, step " << n;
+  }
+  std::vector<double> u;
+  for (std::size_t c = 0; c < f.mesh().cells(); ++c) u.push_back(f.velocity(c).x()), u.push_back(f.velocity(c).y());
+  return u;
+}
+
+TEST(TimeOrder, Bdf2WithTheSecondOrderGclIsSecondOrderOnAMovingGrid) {
+  // Self-convergence in dt on the same grid: differences between runs of 10, 20, 40, 80 steps.
+  std::vector<double> finest;
+  for (const Gcl gcl : {Gcl::FirstOrderImplicit, Gcl::SecondOrderImplicit}) {
+    std::vector<std::vector<double>> runs;
+    for (const int steps : {10, 20, 40, 80}) runs.push_back(taylor_green_on_a_moving_grid(steps, gcl));
+    std::vector<double> d;
+    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+      double e = 0;
+      for (std::size_t i = 0; i < runs[k].size(); ++i) e = std::max(e, std::abs(runs[k][i] - runs[k + 1][i]));
+      d.push_back(e);
+    }
+    const double order1 = std::log2(d[0] / d[1]), order2 = std::log2(d[1] / d[2]);
+    std::printf("Taylor-Green on a moving grid, %s: differences %.3e %.3e %.3e; observed order %.2f, %.2f\n",
+                gcl == Gcl::SecondOrderImplicit ? "BDF2 + second-order GCL" : "backward Euler + first-order GCL", d[0], d[1], d[2],
+                order1, order2);
+    finest.push_back(d[2]);
+    if (gcl == Gcl::SecondOrderImplicit) {
+      EXPECT_GT(order2, 1.8);
+    } else {
+      EXPECT_NEAR(order2, 1.0, 0.2);
+    }
+  }
+  EXPECT_LT(finest[1], 0.2 * finest[0]);
+}
+
 // The steady cavity by iterated SIMPLE in time: from the steady state reached with
 // dt = 1, continue with dt = 0.1 and 0.01. The time-step-independent interpolation keeps
 // that state (its fixed point does not depend on dt); Rhie-Chow's original moves to a
