@@ -13,3 +13,7 @@ target_compile_options(fluid_node PRIVATE ${PARTITA_WARNINGS})
 add_executable(partita_cylinder tools/cylinder.cpp)
 target_link_libraries(partita_cylinder PRIVATE partita_fluid CLI11::CLI11)
 target_compile_options(partita_cylinder PRIVATE ${PARTITA_WARNINGS})
+
+add_executable(partita_rigid_wing tools/rigid_wing.cpp)
+target_link_libraries(partita_rigid_wing PRIVATE partita_fluid CLI11::CLI11)
+target_compile_options(partita_rigid_wing PRIVATE ${PARTITA_WARNINGS})
