@@ -423,6 +423,42 @@ TEST(TimeOrder, Bdf2WithTheSecondOrderGclIsSecondOrderOnAMovingGrid) {
   EXPECT_LT(finest[1], 0.2 * finest[0]);
 }
 
+TEST(GasCheckpoint, RestoreRepeatsTheStepsOnAMovingGridBitForBit) {
+  // Three BDF2 steps on the moving far-field box from a Mach 0.8 stream with a pressure
+  // bump; save after the first, restore into a new solver, repeat the other two.
+  const mesh::Grid ref = testing::far_field_box({1, 1, 1});
+  GasSettings s;
+  s.time_scheme = TimeScheme::Bdf2;
+  s.gcl = Gcl::SecondOrderAveraged;
+  s.outer_iterations = 3;
+  const double T0 = 300, p0 = 1e5;
+  const Eigen::Vector3d u0(0.8 * std::sqrt(1.4 * 287.05 * T0), 0, 0);
+  s.patches["far-field"] = {GasCondition::FarField, u0, p0, T0};
+  auto start = [&](GasSolver& g) {
+    g.set_state([&](const Eigen::Vector3d& x) {
+      return GasCellState{u0, p0 * (1 + 0.01 * std::exp(-20 * (x - Eigen::Vector3d(0.6, 0.5, 0.4)).squaredNorm())), T0};
+    });
+  };
+  GasSolver a(ref, s);
+  start(a);
+  mesh::Grid g1 = testing::moved(ref, 1), g2 = testing::moved(ref, 2), g3 = testing::moved(ref, 3);
+  a.step(1e-4, &g1);
+  const auto state = a.save_state();
+  a.step(1e-4, &g2);
+  a.step(1e-4, &g3);
+  GasSolver b(ref, s);
+  start(b);
+  b.restore_state(state);
+  b.step(1e-4, &g2);
+  b.step(1e-4, &g3);
+  for (std::size_t c = 0; c < a.mesh().cells(); ++c) {
+    ASSERT_EQ(a.fields().p[c], b.fields().p[c]) << c;
+    ASSERT_EQ(a.velocity(c), b.velocity(c)) << c;
+    ASSERT_EQ(a.fields().T[c], b.fields().T[c]) << c;
+  }
+  EXPECT_THROW(b.restore_state(std::vector<std::uint8_t>(state.begin(), state.end() - 8)), std::runtime_error);
+}
+
 TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   // The Re 100 lid-driven cavity with the lid at Mach 0.05 (R = 1, T = 1, p = 1: rho = 1,
   // c = 1.183), marched to steady state, against Ghia et al. (1982) and against the

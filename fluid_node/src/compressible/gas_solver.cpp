@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "partita/coupling/state_io.hpp"
 #include "partita/fluid/discretization.hpp"
 
 namespace partita::fluid {
@@ -197,6 +198,35 @@ Eigen::Vector3d GasSolver::patch_force(const std::string& name) const {
     }
   }
   return F;
+}
+
+std::vector<std::uint8_t> GasSolver::save_state() const {
+  StateWriter w;
+  w.u64(steps_);
+  for (const auto* v : checkpoint_vectors(*this)) w.vector(Eigen::Map<const Eigen::VectorXd>(v->data(), static_cast<Eigen::Index>(v->size())));
+  for (const auto* pts : {&motion_.points_old2, &mesh_.points})
+    w.vector(Eigen::Map<const Eigen::VectorXd>((*pts)[0].data(), static_cast<Eigen::Index>(3 * pts->size())));
+  return w.data();
+}
+
+void GasSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
+  StateReader r(bytes, "compressible flow solver checkpoint");
+  steps_ = r.u64();
+  if (bstate_.p.size() != mesh_.boundary_faces()) refresh_boundary();  // sized, before its p and T are read
+  for (auto* v : checkpoint_vectors(*this)) {
+    const Eigen::VectorXd x = r.vector();
+    if (static_cast<std::size_t>(x.size()) != v->size()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
+    std::copy(x.data(), x.data() + x.size(), v->begin());
+  }
+  std::vector<Eigen::Vector3d> pts(mesh_.points.size());
+  for (auto* target : {&motion_.points_old2, &pts}) {
+    const Eigen::VectorXd x = r.vector();
+    if (static_cast<std::size_t>(x.size()) != 3 * target->size()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
+    for (std::size_t i = 0; i < target->size(); ++i) (*target)[i] = x.segment<3>(static_cast<Eigen::Index>(3 * i));
+  }
+  if (!r.at_end()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
+  if (pts != mesh_.points) mesh_.update_geometry(pts);
+  // The rest of the boundary state follows from these at the next step's first update.
 }
 
 }  // namespace partita::fluid

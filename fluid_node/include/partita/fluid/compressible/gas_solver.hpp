@@ -60,8 +60,27 @@ class GasSolver {
   // Largest cell Courant number: 0.5 dt sum_f |U_f| / V, with c |S| added when acoustic.
   double courant_number(double dt, bool acoustic, std::size_t* where = nullptr) const;
 
+  // The time-integration state: three levels of every field, the GCL's volumes and what
+  // its second-order schemes reach back to, the boundary faces' last pressure and
+  // temperature, and the grid. A restored step repeats the original bit for bit.
+  std::vector<std::uint8_t> save_state() const;
+  void restore_state(const std::vector<std::uint8_t>& state);
+
  private:
   GasStepStats iterate(int max_outer, double tolerance, bool simple);
+  template <typename Self>
+  static auto checkpoint_vectors(Self& s) {
+    std::vector<decltype(&s.now_.p)> v;
+    for (auto* level : {&s.now_, &s.old_, &s.old2_}) {
+      for (auto& c : level->u) v.push_back(&c);
+      for (auto* x : {&level->p, &level->T, &level->rho, &level->H, &level->mflux, &level->bmflux, &level->vflux, &level->bvflux})
+        v.push_back(x);
+    }
+    for (auto* x : {&s.motion_.J, &s.motion_.J_old, &s.motion_.J_old2, &s.motion_.half_old, &s.motion_.bhalf_old, &s.bstate_.p,
+                    &s.bstate_.T})
+      v.push_back(x);
+    return v;
+  }
   void refresh_boundary();
   const Patch& patch(const std::string& name) const;
 
