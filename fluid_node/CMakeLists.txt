@@ -1,5 +1,5 @@
 add_library(partita_fluid STATIC src/fv_mesh.cpp src/ldu.cpp src/multigrid.cpp src/discretization.cpp src/grid_motion.cpp src/flow_solver.cpp
-  src/fluid_node_solver.cpp src/compressible/gas_boundary.cpp src/compressible/momentum_equation.cpp
+  src/flow_models.cpp src/fluid_node_solver.cpp src/compressible/gas_boundary.cpp src/compressible/momentum_equation.cpp
   src/compressible/pressure_correction.cpp src/compressible/energy_equation.cpp src/compressible/gas_solver.cpp)
 target_include_directories(partita_fluid PUBLIC include)
 find_package(OpenMP REQUIRED)

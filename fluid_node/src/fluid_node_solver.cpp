@@ -19,72 +19,7 @@ Eigen::Vector3d vector3(const CaseNode& n, const std::string& key, const Eigen::
   if (v.size() != 3) n.fail(key, "needs three values [x, y, z]");
   return {v[0], v[1], v[2]};
 }
-
-SolverControl solver_control(const CaseNode& n, const std::string& key, SolverControl c) {
-  if (!n.has(key)) return c;
-  const CaseNode s = n.child(key);
-  s.reject_unknown_keys({"tolerance", "relative", "max_iterations"});
-  c.tolerance = s.get_double("tolerance", c.tolerance);
-  c.relative = s.get_double("relative", c.relative);
-  c.max_iterations = static_cast<int>(s.get_int("max_iterations", c.max_iterations));
-  if (!(c.tolerance > 0) || c.relative < 0 || c.max_iterations < 1) n.fail(key, "needs tolerance > 0, relative >= 0, max_iterations >= 1");
-  return c;
-}
 }  // namespace
-
-FlowSettings read_flow_settings(const CaseNode& section) {
-  FlowSettings s;
-  const CaseNode f = section.optional_child("flow");
-  f.reject_unknown_keys({"density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
-                         "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "gcl",
-                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method", "threads"});
-  s.density = f.get_double("density", s.density);
-  s.viscosity = f.get_double("viscosity", s.viscosity);
-  if (!(s.density > 0)) f.fail("density", "must be positive");
-  if (!(s.viscosity > 0)) f.fail("viscosity", "must be positive (dynamic viscosity, Pa s)");
-  s.algorithm = f.get_choice("algorithm", {"piso", "simple"}, "piso") == "piso" ? Algorithm::Piso : Algorithm::Simple;
-  s.piso_correctors = static_cast<int>(f.get_int("correctors", s.piso_correctors));
-  if (s.piso_correctors < 1) f.fail("correctors", "at least 1");
-  s.outer_iterations = static_cast<int>(f.get_int("outer_iterations", s.outer_iterations));
-  if (s.outer_iterations < 1) f.fail("outer_iterations", "at least 1");
-  s.outer_tolerance = f.get_double("outer_tolerance", s.outer_tolerance);
-  s.relax_velocity = f.get_double("relax_velocity", s.relax_velocity);
-  s.relax_pressure = f.get_double("relax_pressure", s.relax_pressure);
-  if (!(s.relax_velocity > 0 && s.relax_velocity <= 1)) f.fail("relax_velocity", "must be in (0, 1]");
-  if (!(s.relax_pressure > 0 && s.relax_pressure <= 1)) f.fail("relax_pressure", "must be in (0, 1]");
-  s.consistent = f.get_bool("consistent", false);
-  const auto conv = f.get_choice("convection", {"upwind", "hybrid", "van-leer", "central"}, "van-leer");
-  s.convection = conv == "upwind"   ? Convection::Upwind
-                 : conv == "hybrid" ? Convection::Hybrid
-                 : conv == "central" ? Convection::Central
-                                     : Convection::VanLeer;
-  s.interpolation = f.get_choice("interpolation", {"time-step-independent", "rhie-chow"}, "time-step-independent") ==
-                            "rhie-chow"
-                        ? Interpolation::RhieChow
-                        : Interpolation::TimeStepIndependent;
-  const auto gcl = f.get_choice("gcl", {"first-order-implicit", "first-order-averaged", "second-order-implicit",
-                                        "second-order-averaged", "none"},
-                                "first-order-implicit");
-  s.gcl = gcl == "first-order-implicit"    ? Gcl::FirstOrderImplicit
-          : gcl == "first-order-averaged"  ? Gcl::FirstOrderAveraged
-          : gcl == "second-order-implicit" ? Gcl::SecondOrderImplicit
-          : gcl == "second-order-averaged" ? Gcl::SecondOrderAveraged
-                                           : Gcl::NewGridVolume;
-  s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", 0));
-  s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
-  s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
-  s.threads = static_cast<int>(f.get_int("threads", 1));
-  if (s.threads < 1) f.fail("threads", "at least 1");
-  s.pressure_method = f.get_choice("pressure_method", {"multigrid", "pcg"}, "multigrid") == "pcg" ? PressureSolver::Pcg
-                                                                                             : PressureSolver::Multigrid;
-  const CaseNode p = section.optional_child("patches");
-  for (const auto& name : p.keys()) {
-    const CaseNode one = p.child(name);
-    one.reject_unknown_keys({"velocity", "pressure"});
-    s.patches[name] = {vector3(one, "velocity", Eigen::Vector3d::Zero()), one.get_double("pressure", 0.0)};
-  }
-  return s;
-}
 
 FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "host", "grid", "surface_mesh", "volume_mesh", "flow", "patches", "initial",
@@ -93,45 +28,24 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   surface_mesh_ = n.get_string("surface_mesh", "wing");
   volume_mesh_ = n.get_string("volume_mesh", "");
   announce_surface_ = volume_mesh_.empty();  // with a mesh node, the mesh node announces the surface
-  free_stream_pressure_ = n.get_double("free_stream_pressure", 0.0);
-  FlowSettings settings = read_flow_settings(n);
-  // free_stream: speed and angle of attack (about +y, nose-up: V = U (cos a, 0, sin a)) set the
-  // far field, the initial flow and the coefficients' directions unless given explicitly.
-  const CaseNode fs = n.optional_child("free_stream");
-  fs.reject_unknown_keys({"speed", "angle_of_attack"});
-  Eigen::Vector3d free_stream = Eigen::Vector3d::Zero();
-  if (n.has("free_stream")) {
-    const double speed = fs.get_double("speed"), alpha = fs.get_double("angle_of_attack", 0.0) * M_PI / 180.0;
-    if (!(speed > 0)) fs.fail("speed", "must be positive");
-    if (!(std::abs(alpha) < M_PI / 2)) fs.fail("angle_of_attack", "must be between -90 and 90 degrees");
-    free_stream = speed * Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
-    if (!settings.patches.count("far-field")) settings.patches["far-field"] = {free_stream, 0.0};
-    reference_velocity_ = speed;
-    lift_direction_ = Eigen::Vector3d(-std::sin(alpha), 0.0, std::cos(alpha));
-    drag_direction_ = Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
+  // The model reads flow, patches, free_stream and initial (flow_models.cpp).
+  FreeStream fs;
+  flow_ = make_flow_model(n, grid_, fs);
+  if (fs.given) {
+    reference_velocity_ = fs.speed;
+    lift_direction_ = Eigen::Vector3d(-std::sin(fs.alpha), 0.0, std::cos(fs.alpha));
+    drag_direction_ = Eigen::Vector3d(std::cos(fs.alpha), 0.0, std::sin(fs.alpha));
   }
-  density_ = settings.density;
-  courant_limit_ = n.get_double("courant_limit", settings.algorithm == Algorithm::Piso ? 2.0 : 0.0);
-  // Past this the flow is taken to be diverging and the step fails, naming the cell (PISO
-  // grew from Courant 2.6 to 100 within 25 steps on the medium AGARD grid).
-  courant_stop_ = n.get_double("courant_stop", settings.algorithm == Algorithm::Piso ? 10.0 : 0.0);
+  density_ = flow_->reference_density();
+  const auto [limit, stop] = flow_->courant_defaults();
+  courant_limit_ = n.get_double("courant_limit", limit);
+  // Past this the flow is taken to be diverging and the step fails, naming the cell.
+  courant_stop_ = n.get_double("courant_stop", stop);
   if (courant_limit_ < 0) n.fail("courant_limit", "must not be negative (0: never warn)");
   if (courant_stop_ < 0) n.fail("courant_stop", "must not be negative (0: never stop)");
-  try {
-    flow_ = std::make_unique<FlowSolver>(grid_, settings);
-  } catch (const std::exception& e) {
-    throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.path(), e.what()));
-  }
-  const CaseNode init = n.optional_child("initial");
-  init.reject_unknown_keys({"velocity", "pressure", "steady_iterations", "steady_tolerance"});
-  flow_->set_uniform(vector3(init, "velocity", free_stream), init.get_double("pressure", 0.0));
-  steady_iterations_ = static_cast<int>(init.get_int("steady_iterations", 0));
-  steady_tolerance_ = init.get_double("steady_tolerance", 1e-6);
-  if (steady_iterations_ < 0) init.fail("steady_iterations", "must not be negative (0: start from the uniform flow)");
-  if (!(steady_tolerance_ > 0)) init.fail("steady_tolerance", "must be positive");
   const CaseNode ref = n.optional_child("reference");
   ref.reject_unknown_keys({"velocity", "area", "length", "lift_direction", "drag_direction", "moment_centre", "moment_axis"});
-  reference_velocity_ = ref.get_double("velocity", n.has("free_stream") ? reference_velocity_ : 1.0);
+  reference_velocity_ = ref.get_double("velocity", fs.given ? reference_velocity_ : 1.0);
   reference_area_ = ref.get_double("area", 1.0);
   reference_length_ = ref.get_double("length", 1.0);
   if (!(reference_velocity_ > 0 && reference_area_ > 0 && reference_length_ > 0))
@@ -155,10 +69,7 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
     }
   }
   spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}", instance, flow_->mesh().cells(), flow_->mesh().faces(),
-               walls_.size(),
-               settings.algorithm == Algorithm::Piso
-                   ? fmt::format("PISO with {} correctors", settings.piso_correctors)
-                   : fmt::format("SIMPLE with up to {} outer iterations a step", settings.outer_iterations));
+               walls_.size(), flow_->describe());
 }
 
 std::vector<Stage> FluidNodeSolver::stages() const {
@@ -192,13 +103,13 @@ std::vector<contract::SurfaceMesh> FluidNodeSolver::surface_meshes() const {
 
 FluidNodeSolver::StableTimeStep FluidNodeSolver::stable_time_step() const {
   // Both numbers are linear in dt: their values at dt = 1 are the inverse time steps.
-  const FlowSolver& f = *flow_;
-  if (steady_iterations_ > 0)
-    throw ConfigError("initial.steady_iterations: the flow the run starts from is computed at step 0, so no time step can "
-                      "be chosen from it beforehand: give time.dt as a number");
+  const FlowModel& f = *flow_;
+  if (f.computes_starting_solution())
+    throw ConfigError("initial: the flow the run starts from is computed at step 0 (steady_iterations or pseudo_steps), so no "
+                      "time step can be chosen from it beforehand: give time.dt as a number");
   StableTimeStep t;
   std::size_t where = 0;
-  const double c = f.courant_number(1.0, &where), d = f.diffusion_number(1.0);
+  const double c = f.courant_number(1.0, &where), d = f.diffusion_number(1.0);  // (the compressible model has no diffusion limit)
   if (!(c > 0))
     throw ConfigError("the initial flow is at rest, so it sets no Courant number: give time.dt as a number (or a "
                       "free_stream or initial.velocity)");
@@ -222,27 +133,22 @@ std::vector<double> FluidNodeSolver::point_pressure(const Patch& p) const {
           count[k] += 1.0;
         }
     }
-  for (std::size_t k = 0; k < sum.size(); ++k) sum[k] = sum[k] / count[k] + free_stream_pressure_;
+  for (std::size_t k = 0; k < sum.size(); ++k) sum[k] /= count[k];
   return sum;
 }
 
 void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const FieldSet& inputs, FieldSet& outputs,
                               Monitors& monitors) {
   const auto start = std::chrono::steady_clock::now();
-  StepStats st;
-  if (step.step == 0 && steady_iterations_ > 0 && !started_steady_) {
-    // Start from the steady flow around the undeformed body (SIMPLE, no time derivative)
-    // instead of an impulsive start: only the aeroelastic transient remains to be computed.
-    const auto t0 = std::chrono::steady_clock::now();
-    const StepStats s = flow_->solve_steady(steady_iterations_, steady_tolerance_);
-    spdlog::info("fluid: initial steady flow: {} SIMPLE iterations, residuals momentum {:.3g} pressure {:.3g}{} in {:.1f} s",
-                 s.iterations, s.momentum_residual, s.pressure_residual, s.converged ? "" : " (not converged)",
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  ModelStep st;
+  if (step.step == 0 && !started_steady_) {
+    std::string report;
+    if (flow_->start_steady(report)) spdlog::info("fluid: initial steady flow: {}", report);
     started_steady_ = true;
   }
   if (step.step == 0 && step.dt > 0) {
     // Time-step advice (METHOD.md §9): the case's dt against the Courant and diffusion limits.
-    const double c = flow_->courant_number(step.dt), d = flow_->diffusion_number(step.dt);
+    const double c = flow_->courant_number(step.dt, nullptr), d = flow_->diffusion_number(step.dt);
     spdlog::info("fluid: dt {:.4g} gives Courant number {:.3g} at the initial flow and diffusion number {:.3g}; Courant 1 "
                  "needs dt {:.4g}, diffusion number 1 needs dt {:.4g}",
                  step.dt, c, d, c > 0 ? step.dt / c : INFINITY, d > 0 ? step.dt / d : INFINITY);
@@ -259,7 +165,7 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
       }
       st = flow_->step(step.dt, &moved);
     } else {
-      st = flow_->step(step.dt);
+      st = flow_->step(step.dt, nullptr);
     }
     if (courant_stop_ > 0 && !(st.courant <= courant_stop_))
       throw std::runtime_error(fmt::format(
@@ -292,10 +198,11 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
   monitors.add("cd", force.dot(drag_direction_) / (q * reference_area_));
   monitors.add("cm", moment / (q * reference_area_ * reference_length_));
   monitors.add("courant", st.courant);
-  monitors.add("diffusion_number", step.step > 0 ? flow_->diffusion_number(step.dt) : 0.0);
-  monitors.add("momentum_residual", st.momentum_residual);
-  monitors.add("pressure_residual", st.pressure_residual);
-  monitors.add("continuity", st.continuity_error);
+  if (step.step == 0) {  // the model's monitors exist from the first step on, 0 until it steps
+    for (const auto& name : flow_->monitor_names()) monitors.add(name, 0.0);
+  } else {
+    for (const auto& [name, value] : st.monitors) monitors.add(name, value);
+  }
   monitors.add("outer_iterations", st.iterations);
   monitors.add("flow_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (series_ && step.step % static_cast<std::uint32_t>(vtk_every_) == 0) {
@@ -307,13 +214,8 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
     std::vector<std::vector<mesh::VtkField>> cells(now.blocks.size());
     std::size_t cell = 0;
     for (std::size_t b = 0; b < now.blocks.size(); ++b) {
-      mesh::VtkField u{"velocity", 3, {}}, p{"pressure", 1, {}};
-      for (std::size_t c = 0; c < now.blocks[b].cell_count(); ++c, ++cell) {
-        const Eigen::Vector3d v = flow_->velocity(cell);
-        u.values.insert(u.values.end(), {v.x(), v.y(), v.z()});
-        p.values.push_back(flow_->pressure(cell) + free_stream_pressure_);
-      }
-      cells[b] = {std::move(u), std::move(p)};
+      cells[b] = flow_->cell_fields(cell, now.blocks[b].cell_count());
+      cell += now.blocks[b].cell_count();
     }
     const std::string stem = fmt::format("step-{:06d}", step.step);
     mesh::write_vtm(output_dir_, stem, now, {}, cells);

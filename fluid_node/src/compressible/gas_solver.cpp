@@ -183,20 +183,27 @@ std::vector<double> GasSolver::patch_pressure(const std::string& name) const {
   return {bstate_.p.begin() + static_cast<std::ptrdiff_t>(p.start), bstate_.p.begin() + static_cast<std::ptrdiff_t>(p.start + p.size)};
 }
 
-Eigen::Vector3d GasSolver::patch_force(const std::string& name) const {
+std::vector<Eigen::Vector3d> GasSolver::face_forces(const std::string& name, double reference_pressure) const {
   const Patch& p = patch(name);
-  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> out;
   for (std::size_t f = p.start; f < p.start + p.size; ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
     const Eigen::Vector3d& S = mesh_.boundary_area[f];
-    F += bstate_.p[f] * S;
-    if (bstate_.no_slip[f] && !settings_.inviscid) {
+    Eigen::Vector3d F = (bstate_.p[f] - reference_pressure) * S;
+    if (bstate_.no_slip[f] && !settings_.inviscid) {  // the shear dragging the wall
       const double dn = (mesh_.boundary_centre[f] - mesh_.centre[P]).dot(S) / S.norm();
       const Eigen::Vector3d du = now_.velocity(P) - Eigen::Vector3d(bstate_.u[0][f], bstate_.u[1][f], bstate_.u[2][f]);
       const Eigen::Vector3d n = S.normalized();
       F += settings_.gas.viscosity(bstate_.T[f]) * (du - du.dot(n) * n) / dn * S.norm();
     }
+    out.push_back(F);
   }
+  return out;
+}
+
+Eigen::Vector3d GasSolver::patch_force(const std::string& name) const {
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  for (const auto& f : face_forces(name)) F += f;
   return F;
 }
 

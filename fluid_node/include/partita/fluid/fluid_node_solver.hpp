@@ -1,6 +1,6 @@
 #pragma once
-// The fluid node's solver behind the coupling contract (docs/fluid.md): the flow solver on
-// the case's multi-block grid; per step it takes the deformed grid from the mesh node
+// The fluid node's solver behind the coupling contract (docs/fluid.md): the flow model
+// (incompressible or compressible, flow_model.hpp) on the case's multi-block grid; per step it takes the deformed grid from the mesh node
 // (VolumeMesh, when `volume_mesh` is set), advances the flow one time step (PISO, or
 // iterated SIMPLE) and writes the static pressure at the points of every wall patch
 // (SurfacePressure, `<surface_mesh>/<patch>`), with forces, coefficients, residuals and
@@ -11,13 +11,10 @@
 
 #include "partita/coupling/case_file.hpp"
 #include "partita/coupling/node_runtime.hpp"
-#include "partita/fluid/flow_solver.hpp"
+#include "partita/fluid/flow_model.hpp"
 #include "partita/mesh/vtk.hpp"
 
 namespace partita::fluid {
-
-// FlowSettings from nodes.<fluid>.flow and .patches (errors name the key).
-FlowSettings read_flow_settings(const CaseNode& section);
 
 class FluidNodeSolver final : public CoupledSolver {
  public:
@@ -30,7 +27,6 @@ class FluidNodeSolver final : public CoupledSolver {
   void restore_state(const std::vector<std::uint8_t>& state) override;
   std::vector<contract::SurfaceMesh> surface_meshes() const override;
 
-  const FlowSolver& flow() const { return *flow_; }
   // The time steps that give Courant number 1 and diffusion number 1 at the initial flow
   // (METHOD.md §9: one dt for every node, chosen by the flow solver's stability), and the
   // cell of the largest Courant number. Throws if the initial flow is at rest.
@@ -45,14 +41,12 @@ class FluidNodeSolver final : public CoupledSolver {
   std::vector<double> point_pressure(const Patch& patch) const;
 
   mesh::Grid grid_;
-  std::unique_ptr<FlowSolver> flow_;
+  std::unique_ptr<FlowModel> flow_;
   std::vector<const Patch*> walls_;
   std::string surface_mesh_, volume_mesh_, output_dir_;
   bool announce_surface_ = true;
-  double free_stream_pressure_ = 0.0, courant_limit_ = 0.0, courant_stop_ = 0.0, density_ = 1.0;
+  double courant_limit_ = 0.0, courant_stop_ = 0.0, density_ = 1.0;
   // Coefficients: q = 0.5 rho U^2, area, length, lift and drag directions, moment centre and axis.
-  int steady_iterations_ = 0;       // SIMPLE iterations for the initial steady flow (0: uniform start)
-  double steady_tolerance_ = 1e-6;
   bool started_steady_ = false;      // a restart or an iteration of step 0 does not redo it
   double reference_velocity_ = 1.0, reference_area_ = 1.0, reference_length_ = 1.0;
   Eigen::Vector3d lift_direction_ = Eigen::Vector3d::UnitZ(), drag_direction_ = Eigen::Vector3d::UnitX();

@@ -57,6 +57,8 @@ class GasSolver {
   // force of the gas on it [N].
   std::vector<double> patch_pressure(const std::string& patch) const;
   Eigen::Vector3d patch_force(const std::string& patch) const;
+  // Per face, in face order, with the pressure taken relative to reference_pressure.
+  std::vector<Eigen::Vector3d> face_forces(const std::string& patch, double reference_pressure = 0.0) const;
   // Largest cell Courant number: 0.5 dt sum_f |U_f| / V, with c |S| added when acoustic.
   double courant_number(double dt, bool acoustic, std::size_t* where = nullptr) const;
 
