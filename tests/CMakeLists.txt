@@ -47,6 +47,7 @@ partita_python_test(test_fluid_node integration)
 partita_python_test(test_cylinder verification)
 partita_python_test(test_agard integration)
 partita_python_test(test_case_derivation integration)
+partita_python_test(test_compressible_node integration)
 set_tests_properties(test_cylinder PROPERTIES TIMEOUT 1500)
 
 # Compressible flow solver against exact and published solutions.

@@ -285,7 +285,7 @@ class CompressibleModel final : public FlowModel {
     }
     u_inf_ = fs.speed;
     const CaseNode init = n.optional_child("initial");
-    init.reject_unknown_keys({"velocity", "pressure", "temperature", "pseudo_steps", "pseudo_courant"});
+    init.reject_unknown_keys({"velocity", "pressure", "temperature", "pseudo_steps", "pseudo_courant", "split"});
     const double p0 = init.get_double("pressure", p_inf_), T0 = init.get_double("temperature", T_inf_);
     if (!(p0 > 0 && T0 > 0)) init.fail("pressure", "the initial pressure and temperature (or a free_stream) must be given, positive");
     if (!fs.given) p_inf_ = p0, T_inf_ = T0, rho_inf_ = gas.density(p0, T0);
@@ -297,7 +297,20 @@ class CompressibleModel final : public FlowModel {
                             s.consistent ? "SIMPLEC" : "SIMPLE", s.outer_iterations, s.correctors);
     try {
       flow_ = std::make_unique<GasSolver>(grid, s);
-      flow_->set_uniform(vector3(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), p0, T0);
+      const GasCellState first{vector3(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), p0, T0};
+      // split: a second state beyond the plane normal . x > offset (a shock tube's diaphragm).
+      GasCellState second = first;
+      Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
+      double offset = INFINITY;
+      if (init.has("split")) {
+        const CaseNode sp = init.child("split");
+        sp.reject_unknown_keys({"normal", "offset", "velocity", "pressure", "temperature"});
+        normal = vector3(sp, "normal", normal).normalized();
+        offset = sp.get_double("offset");
+        second = {vector3(sp, "velocity", first.velocity), sp.get_double("pressure", p0), sp.get_double("temperature", T0)};
+        if (!(second.pressure > 0 && second.temperature > 0)) sp.fail("pressure", "pressure and temperature must be positive");
+      }
+      flow_->set_state([&](const Eigen::Vector3d& x) { return normal.dot(x) > offset ? second : first; });
     } catch (const std::exception& e) {
       throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.path(), e.what()));
     }

@@ -1,0 +1,31 @@
+description: >
+  The rigid AGARD 445.6 wing at Mach 0.96 and 1 degree in Euler flow (issue: compressible
+  flow), the fluid node alone with the compressible model on the mesh node's coarse O-H
+  grid (34 320 cells): Yates' flutter test point's density 0.0634 kg/m^3 and speed of
+  sound 324.0 m/s (../shared/reference/agard445.md), U = 311.0 m/s. Marched in time at
+  an acoustic Courant number of about 200 in the smallest cells until C_L settles (about
+  0.088 after 500 steps; docs/fluid.md) — the starting solution of the flutter runs.
+  Other grids: --set nodes.fluid.grid.level=xcoarse (and dt 9.9e-5 x 2).
+time:
+  dt: 0.000166                 # acoustic Courant number 200 in the smallest cell of the coarse grid
+  steps: 500
+coupling:
+  scheme: serial-explicit
+  order: [fluid]
+run:
+  progress: [fluid.cl, fluid.cd, fluid.max_mach, fluid.outer_iterations]
+nodes:
+  fluid:
+    executable: fluid_node
+    role: fluid
+    surface_mesh: wing
+    grid:
+      generator: wing
+      level: coarse
+    flow:
+      model: compressible
+      inviscid: true
+      outer_iterations: 5
+    free_stream: {mach: 0.96, density: 0.0634, sound_speed: 324.0, angle_of_attack: 1.0}
+    reference: {area: 0.3532, length: 0.5587, moment_centre: [0.27935, 0, 0], moment_axis: [0, 1, 0]}
+    output: {vtk_every: 100}
