@@ -309,6 +309,102 @@ TEST(Nozzle, NormalShockStandsWhereTheExitPressurePutsIt) {
   EXPECT_NEAR(found, xs, 0.02 * kNozzleLength);
 }
 
+// Supersonic flow into a compression corner: Mach 2 along a slip wall that turns up by
+// theta = 10 degrees at x = 0.5, in a channel 1 high and 1.5 long (the corner's shock meets
+// the slip top wall only past the outlet), one cell thick.
+mesh::Grid corner_grid(int ni, int nj, double theta) {
+  mesh::Grid g;
+  mesh::Block b;
+  b.ni = ni + 1;
+  b.nj = nj + 1;
+  b.nk = 2;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j <= nj; ++j)
+      for (int i = 0; i <= ni; ++i) {
+        const double x = 1.5 * i / ni, wall = x > 0.5 ? (x - 0.5) * std::tan(theta) : 0.0;
+        b.points.emplace_back(x, wall + (1.0 - wall) * j / nj, 0.05 * k);
+      }
+  b.faces = {{{Boundary::Inlet, "inlet"}, {Boundary::Outlet, "outlet"}, {Boundary::Slip, ""}, {Boundary::Slip, ""},
+              {Boundary::Slip, ""}, {Boundary::Slip, ""}}};
+  g.blocks.push_back(b);
+  return g;
+}
+
+// The weak oblique-shock angle of the theta-beta-M relation (Anderson, Modern Compressible
+// Flow, eq. 4.17): tan theta = 2 cot beta (M^2 sin^2 beta - 1) / (M^2 (g + cos 2 beta) + 2).
+double oblique_shock_angle(double M, double theta, double g) {
+  auto f = [&](double beta) {
+    return 2 / std::tan(beta) * (M * M * std::sin(beta) * std::sin(beta) - 1) / (M * M * (g + std::cos(2 * beta)) + 2) - std::tan(theta);
+  };
+  double lo = std::asin(1 / M) + 1e-9, hi = 65 * M_PI / 180;  // the weak branch lies below the maximum-deflection angle
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (f(lo) * f(mid) <= 0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(ObliqueShock, CompressionCornerAngleAndPressureRiseFollowTheThetaBetaMachRelation) {
+  const double g = 1.4, M = 2.0, theta = 10 * M_PI / 180, p1 = 1e5, T1 = 300;
+  const double beta = oblique_shock_angle(M, theta, g);
+  const double Mn = M * std::sin(beta), p2 = p1 * (1 + 2 * g / (g + 1) * (Mn * Mn - 1));  // Anderson eq. 4.9
+  const int ni = 72, nj = 48;
+  GasSettings s;
+  s.inviscid = true;
+  s.outer_iterations = 10;
+  const Eigen::Vector3d u1(M * std::sqrt(g * 287.05 * T1), 0, 0);
+  s.patches["inlet"] = {GasCondition::SupersonicInlet, u1, p1, T1};
+  s.patches["outlet"] = {GasCondition::StaticOutlet, Eigen::Vector3d::Zero(), p1, 0.0};
+  GasSolver solver(corner_grid(ni, nj, theta), s);
+  solver.set_uniform(u1, p1, T1);
+  const double dt = 50.0 / solver.courant_number(1.0, true);  // acoustic Courant 50
+  int steps = 0;
+  double change = 1;
+  for (; change > 1e-6 && steps < 120; ++steps) {
+    const auto before = solver.fields().p;
+    solver.step(dt);
+    change = 0;
+    for (std::size_t c = 0; c < before.size(); ++c) change = std::max(change, std::abs(solver.fields().p[c] - before[c]) / p1);
+  }
+  // The shock along each grid line j: where p crosses (p1 + p2)/2, between cell centres.
+  const auto& m = solver.mesh();
+  const auto& p = solver.fields().p;
+  std::vector<double> xs, ys;
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i + 1 < ni; ++i) {
+      const std::size_t a = m.cell(0, i, j, 0), b = m.cell(0, i + 1, j, 0);
+      const double level = 0.5 * (p1 + p2);
+      if ((p[a] - level) * (p[b] - level) <= 0 && p[a] != p[b]) {
+        const double w = (level - p[a]) / (p[b] - p[a]);
+        const Eigen::Vector3d x = m.centre[a] + w * (m.centre[b] - m.centre[a]);
+        if (x.y() > 0.15 && x.y() < 0.85) xs.push_back(x.x()), ys.push_back(x.y());
+        break;
+      }
+    }
+  // Least-squares line x = x0 + y / tan(beta_measured).
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  const double n = static_cast<double>(xs.size());
+  for (std::size_t k = 0; k < xs.size(); ++k) sy += ys[k], sx += xs[k], syy += ys[k] * ys[k], sxy += xs[k] * ys[k];
+  const double slope = (n * sxy - sx * sy) / (n * syy - sy * sy);
+  const double measured = std::atan(1 / slope);
+  // Post-shock pressure: the cells between the shock (plus 0.1) and the outlet (less 0.05).
+  double sum = 0;
+  int count = 0;
+  for (std::size_t c = 0; c < m.cells(); ++c) {
+    const Eigen::Vector3d& x = m.centre[c];
+    if (x.x() > 0.6 + x.y() / std::tan(beta) && x.x() < 1.45 && x.x() > 0.6) sum += p[c], ++count;
+  }
+  const double behind = sum / count;
+  std::printf("compression corner, Mach 2, 10 deg, %d x %d cells, %d pseudo-steps (last change %.1e of p1): shock angle %.2f deg (theta-beta-M %.2f, "
+              "%zu grid lines), p2/p1 %.4f over %d cells (exact %.4f)\n",
+              ni, nj, steps, change, measured * 180 / M_PI, beta * 180 / M_PI, xs.size(), behind / p1, count, p2 / p1);
+  // Steady but for the van Leer limiter flickering at the shock: 1.4e-3 of p1 per step
+  // after 120 steps, the same after 300 (where the angle and p2 were as here).
+  EXPECT_LT(change, 5e-3);
+  EXPECT_NEAR(measured * 180 / M_PI, beta * 180 / M_PI, 0.5);
+  EXPECT_NEAR(behind / p2, 1.0, 0.01);
+}
+
 TEST(GeometricConservation, UniformFlowAtMach08StaysUniformOnAnArbitrarilyMovingGrid) {
   // A uniform stream at Mach 0.8 through a skewed box of far-field faces whose interior
   // points move arbitrarily every step: uniform to round-off with each GCL scheme (BDF2
