@@ -405,6 +405,81 @@ TEST(ObliqueShock, CompressionCornerAngleAndPressureRiseFollowTheThetaBetaMachRe
   EXPECT_NEAR(behind / p2, 1.0, 0.01);
 }
 
+// Subsonic inviscid flow over a smooth bump, y_w = 0.05 sin^2(pi (x - 1)) on 1 <= x <= 2,
+// in a channel 3 long and 1 high between slip walls: total-pressure inlet, static-pressure
+// outlet for Mach 0.5. The entropy the scheme makes, |p/p0 (rho0/rho)^gamma - 1|, its
+// volume mean and its largest value, on 3n x n cells.
+struct EntropyError {
+  double mean = 0, largest = 0;
+  Eigen::Vector3d where = Eigen::Vector3d::Zero();
+  int steps = 0;
+};
+EntropyError bump_entropy_error(int nj) {
+  const int ni = 3 * nj;
+  mesh::Grid g;
+  mesh::Block b;
+  b.ni = ni + 1;
+  b.nj = nj + 1;
+  b.nk = 2;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j <= nj; ++j)
+      for (int i = 0; i <= ni; ++i) {
+        const double x = 3.0 * i / ni;
+        const double wall = x > 1 && x < 2 ? 0.05 * std::pow(std::sin(M_PI * (x - 1)), 2) : 0.0;
+        b.points.emplace_back(x, wall + (1.0 - wall) * j / nj, 0.05 * k);
+      }
+  b.faces = {{{Boundary::Inlet, "inlet"}, {Boundary::Outlet, "outlet"}, {Boundary::Slip, ""}, {Boundary::Slip, ""},
+              {Boundary::Slip, ""}, {Boundary::Slip, ""}}};
+  g.blocks.push_back(b);
+  const double gm = 1.4, p0 = 1e5, T0 = 300, M = 0.5;
+  GasSettings s;
+  s.inviscid = true;
+  s.outer_iterations = 10;
+  s.patches["inlet"] = {GasCondition::TotalInlet, Eigen::Vector3d(1, 0, 0), p0, T0};
+  s.patches["outlet"] = {GasCondition::StaticOutlet, Eigen::Vector3d::Zero(), p0 / total_to_static(M, gm), 0.0};
+  GasSolver solver(g, s);
+  const double T = T0 / (1 + 0.2 * M * M);
+  solver.set_uniform(Eigen::Vector3d(M * std::sqrt(gm * 287.05 * T), 0, 0), p0 / total_to_static(M, gm), T);
+  const double dt = 50.0 / solver.courant_number(1.0, true);
+  int steps = 0;
+  for (double change = 1; change > 1e-10 && steps < 1000; ++steps) {
+    const auto before = solver.fields().p;
+    solver.step(dt);
+    change = 0;
+    for (std::size_t c = 0; c < before.size(); ++c) change = std::max(change, std::abs(solver.fields().p[c] - before[c]) / p0);
+  }
+  EntropyError e;
+  e.steps = steps;
+  const double rho0 = p0 / (287.05 * T0);
+  double volume = 0;
+  for (std::size_t c = 0; c < solver.mesh().cells(); ++c) {
+    const double ec = std::abs(solver.fields().p[c] / p0 * std::pow(rho0 / solver.fields().rho[c], gm) - 1);
+    if (ec > e.largest) e.largest = ec, e.where = solver.mesh().centre[c];
+    e.mean += ec * solver.mesh().volume[c];
+    volume += solver.mesh().volume[c];
+  }
+  e.mean /= volume;
+  return e;
+}
+
+TEST(Bump, SpuriousEntropyFallsWithRefinement) {
+  // Measured: the mean falls at order 1.68, 1.54; the largest value (in the wall cells past
+  // the crest, where the zero-normal-gradient wall pressure is first order) at 1.01, 0.66.
+  // The second order is missed; see docs/fluid.md.
+  std::vector<EntropyError> e;
+  for (const int nj : {8, 16, 32}) {
+    e.push_back(bump_entropy_error(nj));
+    std::printf("bump, Mach 0.5, %d x %d cells: %d pseudo-steps; entropy error mean %.3e, largest %.3e at (%.3f, %.3f)\n", 3 * nj, nj,
+                e.back().steps, e.back().mean, e.back().largest, e.back().where.x(), e.back().where.y());
+  }
+  const double mean1 = std::log2(e[0].mean / e[1].mean), mean2 = std::log2(e[1].mean / e[2].mean);
+  const double max1 = std::log2(e[0].largest / e[1].largest), max2 = std::log2(e[1].largest / e[2].largest);
+  std::printf("observed order of the entropy error: mean %.2f, %.2f; largest %.2f, %.2f\n", mean1, mean2, max1, max2);
+  EXPECT_GT(mean2, 1.4);
+  EXPECT_GT(max2, 0.5);
+  EXPECT_LT(e[2].mean, 1e-4);
+}
+
 TEST(GeometricConservation, UniformFlowAtMach08StaysUniformOnAnArbitrarilyMovingGrid) {
   // A uniform stream at Mach 0.8 through a skewed box of far-field faces whose interior
   // points move arbitrarily every step: uniform to round-off with each GCL scheme (BDF2
