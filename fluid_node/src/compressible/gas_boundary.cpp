@@ -110,6 +110,7 @@ GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : sett
                                            patch.name, gas_condition_name(c)));
     conditions_.push_back(c);
     values_.push_back(value);
+    no_slip_.push_back(c == GasCondition::AdiabaticWall || c == GasCondition::IsothermalWall ? 1 : 0);
   }
   for (const auto& [name, value] : settings.patches)
     if (std::none_of(mesh.patches.begin(), mesh.patches.end(),
@@ -121,10 +122,12 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
   const Gas& gas = settings_->gas;
   const double g = gas.gamma, cp = gas.cp();
   const std::size_t B = mesh.boundary_faces();
-  // Pressure and temperature carried from the cell centre to the face centre along the
-  // face by the cell gradient (taken with the face values of the last update), so that
-  // a zero normal gradient on a skewed cell is not a displaced value: on a 30-degree
-  // skewed shock tube, p_b = p_P put the waves 5 to 11 cells off.
+  // Pressure and temperature carried from the cell centre to the face centre by the cell
+  // gradient (taken with the face values of the last update): linear extrapolation,
+  // second order, except at no-slip walls, where only the part along the face is carried
+  // (zero normal gradient, the boundary layer's). On a 30-degree skewed shock tube, p_b =
+  // p_P put the waves 5 to 11 cells off; on the bump, zero normal gradient at slip walls
+  // made the entropy error first order (mean order 1.68, 1.54 against 2.20, 2.29).
   std::vector<double> p_face(B), T_face(B);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
@@ -137,10 +140,19 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     const Eigen::Vector3d n = mesh.boundary_area[f].normalized();
     Eigen::Vector3d d = mesh.boundary_centre[f] - mesh.centre[P];
-    d -= d.dot(n) * n;  // along the face only: zero normal gradient
-    p_face[f] = q.p[P] + gp_[P].dot(d);
-    T_face[f] = q.T[P] + gT_[P].dot(d);
-    if (!(p_face[f] > 0) || !(T_face[f] > 0)) p_face[f] = q.p[P], T_face[f] = q.T[P];
+    if (no_slip_[static_cast<std::size_t>(mesh.boundary_patch[f])]) d -= d.dot(n) * n;
+    // Bounded by the cell and its neighbours (as Barth and Jespersen bound a
+    // reconstruction), so that a jump next to the wall is not extrapolated past its ends:
+    // unbounded, the skewed shock tube's outer iterations stalled in the first steps.
+    auto bounded = [&](const std::vector<double>& phi, const Eigen::Vector3d& grad) {
+      double lo = phi[P], hi = phi[P];
+      mesh.cell_faces.for_faces(
+          P, [&](std::size_t k) { const double v = phi[static_cast<std::size_t>(mesh.owner[k])]; lo = std::min(lo, v), hi = std::max(hi, v); },
+          [&](std::size_t k) { const double v = phi[static_cast<std::size_t>(mesh.neighbour[k])]; lo = std::min(lo, v), hi = std::max(hi, v); });
+      return std::clamp(phi[P] + grad.dot(d), lo, hi);
+    };
+    p_face[f] = bounded(q.p, gp_[P]);
+    T_face[f] = bounded(q.T, gT_[P]);
   }
   const std::vector<double> extrapolated_p = std::move(p_face), extrapolated_T = std::move(T_face);
   b.resize(B);

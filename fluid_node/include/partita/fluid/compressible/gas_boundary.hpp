@@ -24,6 +24,7 @@ class GasBoundary {
   const GasSettings* settings_;
   std::vector<GasCondition> conditions_;  // per patch, Default resolved
   std::vector<GasPatchValue> values_;     // per patch
+  std::vector<char> no_slip_;             // per patch
   mutable std::vector<Eigen::Vector3d> gp_, gT_;  // work: cell gradients of p and T
 };
 
