@@ -1,7 +1,10 @@
 // partita_rigid_wing: steady inviscid (Euler) flow around the rigid AGARD 445.6 wing on
 // the mesh node's O-H grid with the compressible solver, marched in pseudo-time: prints
-// the lift coefficient as it settles, then C_L, C_D, C_M and the pressure coefficient at
-// three span stations, and the cost per step (docs/fluid.md).
+// the lift coefficient as it settles, then C_L, C_D, C_M, and the wall pressure
+// coefficient to a CSV file; the cost per step (docs/fluid.md). With --pitch the wing
+// then pitches harmonically about the root mid-chord's y axis (the grid rotating with it
+// within 1.5 m of the axis, blended to rest at 4 m) and the first harmonics of C_L and
+// C_M over the last cycle are printed, the generalized forces of a pitch mode.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -29,7 +32,16 @@ int main(int argc, char** argv) {
   app.add_option("--outer", outer, "outer iterations per pseudo-step")->capture_default_str();
   app.add_option("--tolerance", tolerance, "stop when C_L changes less than this per 10 steps")->capture_default_str();
   app.add_option("--threads", threads, "threads")->capture_default_str();
-  app.add_option("--cp", cp_file, "write the wall pressure coefficient (x/c, y/s, z, cp, patch) to this CSV");
+  app.add_option("--cp", cp_file, "write the wall pressure coefficient (x, y, z, cp, patch) to this CSV");
+  double pitch = 0.0, frequency = 14.0;
+  int per_cycle = 100, cycles = 2, unsteady_outer = 20;
+  app.add_option("--pitch", pitch, "then pitch harmonically with this amplitude [deg] (0: steady only)")->capture_default_str();
+  app.add_option("--frequency", frequency, "pitch frequency [Hz]")->capture_default_str();
+  app.add_option("--steps-per-cycle", per_cycle, "time steps per pitch cycle (BDF2)")->capture_default_str();
+  app.add_option("--cycles", cycles, "pitch cycles")->capture_default_str();
+  double unsteady_tolerance = 1e-4;
+  app.add_option("--unsteady-outer", unsteady_outer, "outer iterations per time step at most")->capture_default_str();
+  app.add_option("--unsteady-tolerance", unsteady_tolerance, "the outer iterations' residual tolerance")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   mesh::WingSpec w;
   if (level == "xcoarse") {
@@ -48,6 +60,10 @@ int main(int argc, char** argv) {
   fluid::GasSettings s;
   s.inviscid = true;
   s.outer_iterations = outer;
+  if (pitch != 0.0) {  // BDF2 throughout: the pseudo-steps do not mind
+    s.time_scheme = fluid::TimeScheme::Bdf2;
+    s.gcl = fluid::Gcl::SecondOrderImplicit;
+  }
   s.threads = threads;
   const double gamma = s.gas.gamma, T = sound_speed * sound_speed / (gamma * s.gas.R), p = density * s.gas.R * T, U = mach * sound_speed;
   const double a = alpha * M_PI / 180.0;
@@ -68,20 +84,22 @@ int main(int argc, char** argv) {
   double cl = 0, cd = 0, cm = 0, cl_before = 1e300;
   const auto t0 = std::chrono::steady_clock::now();
   int n = 0;
-  for (n = 1; n <= steps; ++n) {
-    const auto st = solver.step(dt);
+  auto coefficients = [&] {
     Eigen::Vector3d F = Eigen::Vector3d::Zero();
     double M = 0;
     for (const char* patch : {"upper", "lower"}) {
-      const auto pressures = solver.patch_pressure(patch);
+      const auto forces = solver.face_forces(patch, p);
       const auto& P = *std::find_if(m.patches.begin(), m.patches.end(), [&](const fluid::Patch& x) { return x.name == patch; });
       for (std::size_t f = 0; f < P.size; ++f) {
-        const Eigen::Vector3d force = (pressures[f] - p) * m.boundary_area[P.start + f];
-        F += force;
-        M += (m.boundary_centre[P.start + f] - Eigen::Vector3d(0.27935, 0, 0)).cross(force).y();
+        F += forces[f];
+        M += (m.boundary_centre[P.start + f] - Eigen::Vector3d(0.27935, 0, 0)).cross(forces[f]).y();
       }
     }
     cl = F.dot(lift_dir) / (q * area), cd = F.dot(drag_dir) / (q * area), cm = M / (q * area * chord);
+  };
+  for (n = 1; n <= steps; ++n) {
+    const auto st = solver.step(dt);
+    coefficients();
     if (n % 10 == 0) {
       std::printf("step %4d: C_L %.5f C_D %.5f C_M %.5f; outer %d, residuals %.1e %.1e %.1e; largest Mach %.3f\n", n, cl, cd, cm,
                   st.iterations, st.momentum_residual, st.continuity, st.energy_residual,
@@ -106,5 +124,47 @@ int main(int argc, char** argv) {
     }
   }
   (void)smallest;
+  if (pitch == 0.0) return 0;
+  // Harmonic pitch theta = theta_a sin(omega t) about the y axis through the root mid-chord.
+  const double omega = 2 * M_PI * frequency, amplitude = pitch * M_PI / 180.0, step_dt = 1.0 / frequency / per_cycle;
+  const Eigen::Vector3d axis(0.27935, 0, 0);
+  auto grid_at = [&](double t) {
+    mesh::Grid g = grid;
+    const double theta = amplitude * std::sin(omega * t);
+    for (auto& b : g.blocks)
+      for (auto& x : b.points) {
+        const Eigen::Vector3d r = x - axis;
+        const double dist = std::hypot(r.x(), r.z());
+        const double blend = dist < 1.5 ? 1.0 : dist > 4.0 ? 0.0 : 0.5 * (1 + std::cos(M_PI * (dist - 1.5) / 2.5));
+        const double turn = theta * blend;  // nose-up: the leading edge (x < axis) rises
+        x = axis + Eigen::Vector3d(std::cos(turn) * r.x() + std::sin(turn) * r.z(), r.y(), -std::sin(turn) * r.x() + std::cos(turn) * r.z());
+      }
+    return g;
+  };
+  solver.set_outer_iterations(unsteady_outer, unsteady_tolerance);
+  std::printf("pitching %.2f deg at %.2f Hz (reduced frequency omega b / U = %.4f), %d steps per cycle of %.3g s, %d cycles\n", pitch,
+              frequency, omega * 0.27935 / U, per_cycle, step_dt, cycles);
+  double a_l = 0, b_l = 0, a_m = 0, b_m = 0;
+  int outer_total = 0, unconverged = 0;
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int k = 1; k <= per_cycle * cycles; ++k) {
+    const double t = k * step_dt;
+    const mesh::Grid g = grid_at(t);
+    const auto st = solver.step(step_dt, &g);
+    outer_total += st.iterations;
+    unconverged += st.converged ? 0 : 1;
+    coefficients();
+    if (k > per_cycle * (cycles - 1)) {  // the last cycle: first harmonics against sin and cos of omega t
+      a_l += 2.0 / per_cycle * cl * std::sin(omega * t), b_l += 2.0 / per_cycle * cl * std::cos(omega * t);
+      a_m += 2.0 / per_cycle * cm * std::sin(omega * t), b_m += 2.0 / per_cycle * cm * std::cos(omega * t);
+    }
+    if (k % (per_cycle / 10) == 0) std::printf("t %.5f: theta %.4f deg, C_L %.5f, C_M %.5f, outer %d\n", t, pitch * std::sin(omega * t), cl, cm, st.iterations);
+  }
+  const double per_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / (per_cycle * cycles);
+  std::printf("first harmonics over the last cycle, per radian of pitch: C_L %.4f in phase, %.4f in quadrature (|.| %.4f, phase %.2f "
+              "deg); C_M %.4f, %.4f (|.| %.4f, phase %.2f deg); %.1f outer iterations per step, %d steps not converged, %.3f s per step\n",
+              a_l / amplitude, b_l / amplitude, std::hypot(a_l, b_l) / amplitude, std::atan2(b_l, a_l) * 180 / M_PI, a_m / amplitude,
+              b_m / amplitude, std::hypot(a_m, b_m) / amplitude, std::atan2(b_m, a_m) * 180 / M_PI,
+              static_cast<double>(outer_total) / (per_cycle * cycles), unconverged, per_step);
   return 0;
 }

@@ -94,6 +94,14 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
       A_.diag[c] = d0 / relax;
       source_[c] += (1 - relax) / relax * d0 * now.H[c];
     }
+  // The convergence measure: sum |b - A H| over sum a_P times the range of H or the largest
+  // kinetic energy (OpenFOAM's normalization is round-off over round-off where H is nearly
+  // uniform, as in steady inviscid flow, so the outer iterations never ended there).
+  double h_lo = now.H[0], h_hi = now.H[0], k_max = 0, diag_sum = 0;
+  for (std::size_t c = 0; c < N; ++c) {
+    h_lo = std::min(h_lo, now.H[c]), h_hi = std::max(h_hi, now.H[c]), k_max = std::max(k_max, K_[c]);
+    diag_sum += std::abs(A_.diag[c]);
+  }
   const auto r = solve_bicgstab_dilu(A_, now.H, source_, s.energy_solver);
   if (!std::isfinite(r.final_residual))
     throw std::runtime_error("compressible flow solver diverged (energy residual is not finite): reduce the time step");
@@ -115,7 +123,7 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
     now.T[c] = T;
     now.rho[c] = s.gas.density(now.p[c], T);
   }
-  return r.initial_residual;
+  return r.initial_sum / (diag_sum * std::max({h_hi - h_lo, k_max, 1e-12 * std::abs(h_hi)}) + 1e-300);
 }
 
 }  // namespace partita::fluid

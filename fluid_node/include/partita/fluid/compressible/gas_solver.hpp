@@ -51,6 +51,11 @@ class GasSolver {
   const GasFields& fields() const { return now_; }
   const std::vector<double>& volumes() const { return motion_.J; }  // the GCL's cell volumes
   const GasSettings& settings() const { return settings_; }
+  // A run's phases may iterate differently (pseudo-steps, then converged time steps).
+  void set_outer_iterations(int max_iterations, double tolerance) {
+    settings_.outer_iterations = max_iterations;
+    settings_.outer_tolerance = tolerance;
+  }
   Eigen::Vector3d velocity(std::size_t cell) const { return now_.velocity(cell); }
   double mach(std::size_t cell) const;
   // Static pressure [Pa] at the faces of a patch, face order; the pressure and viscous
