@@ -11,12 +11,6 @@
 
 namespace partita::fluid {
 namespace {
-Eigen::Vector3d vector3(const CaseNode& n, const std::string& key, const Eigen::Vector3d& fallback) {
-  if (!n.has(key)) return fallback;
-  const auto v = n.get_double_list(key);
-  if (v.size() != 3) n.fail(key, "needs three values [x, y, z]");
-  return {v[0], v[1], v[2]};
-}
 
 SolverControl solver_control(const CaseNode& n, const std::string& key, SolverControl c) {
   if (!n.has(key)) return c;
@@ -97,7 +91,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   for (const auto& name : p.keys()) {
     const CaseNode one = p.child(name);
     one.reject_unknown_keys({"velocity", "pressure"});
-    s.patches[name] = {vector3(one, "velocity", Eigen::Vector3d::Zero()), one.get_double("pressure", 0.0)};
+    s.patches[name] = {vector3_key(one, "velocity", Eigen::Vector3d::Zero()), one.get_double("pressure", 0.0)};
   }
   return s;
 }
@@ -127,7 +121,7 @@ class IncompressibleModel final : public FlowModel {
     }
     const CaseNode init = n.optional_child("initial");
     init.reject_unknown_keys({"velocity", "pressure", "steady_iterations", "steady_tolerance"});
-    flow_->set_uniform(vector3(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), init.get_double("pressure", 0.0));
+    flow_->set_uniform(vector3_key(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), init.get_double("pressure", 0.0));
     steady_iterations_ = static_cast<int>(init.get_int("steady_iterations", 0));
     steady_tolerance_ = init.get_double("steady_tolerance", 1e-6);
     if (steady_iterations_ < 0) init.fail("steady_iterations", "must not be negative (0: start from the uniform flow)");
@@ -243,7 +237,7 @@ GasSettings read_gas_settings(const CaseNode& section) {
     } catch (const std::exception& e) {
       one.fail("condition", e.what());
     }
-    v.velocity = vector3(one, "velocity", Eigen::Vector3d::Zero());
+    v.velocity = vector3_key(one, "velocity", Eigen::Vector3d::Zero());
     v.pressure = one.get_double("pressure", 0.0);
     v.temperature = one.get_double("temperature", 0.0);
     s.patches[name] = v;
@@ -297,7 +291,7 @@ class CompressibleModel final : public FlowModel {
                             s.consistent ? "SIMPLEC" : "SIMPLE", s.outer_iterations, s.correctors);
     try {
       flow_ = std::make_unique<GasSolver>(grid, s);
-      const GasCellState first{vector3(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), p0, T0};
+      const GasCellState first{vector3_key(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), p0, T0};
       // split: a second state beyond the plane normal . x > offset (a shock tube's diaphragm).
       GasCellState second = first;
       Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
@@ -305,9 +299,9 @@ class CompressibleModel final : public FlowModel {
       if (init.has("split")) {
         const CaseNode sp = init.child("split");
         sp.reject_unknown_keys({"normal", "offset", "velocity", "pressure", "temperature"});
-        normal = vector3(sp, "normal", normal).normalized();
+        normal = vector3_key(sp, "normal", normal).normalized();
         offset = sp.get_double("offset");
-        second = {vector3(sp, "velocity", first.velocity), sp.get_double("pressure", p0), sp.get_double("temperature", T0)};
+        second = {vector3_key(sp, "velocity", first.velocity), sp.get_double("pressure", p0), sp.get_double("temperature", T0)};
         if (!(second.pressure > 0 && second.temperature > 0)) sp.fail("pressure", "pressure and temperature must be positive");
       }
       flow_->set_state([&](const Eigen::Vector3d& x) { return normal.dot(x) > offset ? second : first; });

@@ -12,14 +12,6 @@
 #include "partita/mesh/generators.hpp"
 
 namespace partita::fluid {
-namespace {
-Eigen::Vector3d vector3(const CaseNode& n, const std::string& key, const Eigen::Vector3d& fallback) {
-  if (!n.has(key)) return fallback;
-  const auto v = n.get_double_list(key);
-  if (v.size() != 3) n.fail(key, "needs three values [x, y, z]");
-  return {v[0], v[1], v[2]};
-}
-}  // namespace
 
 FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "host", "grid", "surface_mesh", "volume_mesh", "flow", "patches", "initial",
@@ -50,10 +42,10 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   reference_length_ = ref.get_double("length", 1.0);
   if (!(reference_velocity_ > 0 && reference_area_ > 0 && reference_length_ > 0))
     ref.fail("velocity", "reference velocity, area and length must be positive");
-  lift_direction_ = vector3(ref, "lift_direction", lift_direction_).normalized();
-  drag_direction_ = vector3(ref, "drag_direction", drag_direction_).normalized();
-  moment_centre_ = vector3(ref, "moment_centre", moment_centre_);
-  moment_axis_ = vector3(ref, "moment_axis", moment_axis_).normalized();
+  lift_direction_ = vector3_key(ref, "lift_direction", lift_direction_).normalized();
+  drag_direction_ = vector3_key(ref, "drag_direction", drag_direction_).normalized();
+  moment_centre_ = vector3_key(ref, "moment_centre", moment_centre_);
+  moment_axis_ = vector3_key(ref, "moment_axis", moment_axis_).normalized();
   for (const auto& p : flow_->mesh().patches)
     if (p.kind == mesh::Boundary::Wall || p.kind == mesh::Boundary::Lid) walls_.push_back(&p);
   const CaseNode o = n.optional_child("output");

@@ -43,20 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--unsteady-outer", unsteady_outer, "outer iterations per time step at most")->capture_default_str();
   app.add_option("--unsteady-tolerance", unsteady_tolerance, "the outer iterations' residual tolerance")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  mesh::WingSpec w;
-  if (level == "xcoarse") {
-    w.chord_points = 16, w.near_points = 8, w.far_points = 5, w.span_points = 11, w.beyond_points = 4;
-    w.first_spacing = 0.004;
-  } else if (level == "coarse") {
-    w.chord_points = 31, w.near_points = 15, w.far_points = 9, w.span_points = 21, w.beyond_points = 7;
-  } else if (level == "medium") {
-    w.chord_points = 61, w.near_points = 33, w.far_points = 17, w.span_points = 41, w.beyond_points = 13;
-    w.first_spacing = 0.001;
-  } else {
-    w.chord_points = 101, w.near_points = 39, w.far_points = 19, w.span_points = 61, w.beyond_points = 13;
-    w.first_spacing = 0.0005;
-  }
-  const mesh::Grid grid = mesh::swept_wing_grid(w);
+  const mesh::Grid grid = mesh::swept_wing_grid(mesh::wing_level(level));
   fluid::GasSettings s;
   s.inviscid = true;
   s.outer_iterations = outer;

@@ -329,6 +329,29 @@ std::array<T, N> fixed_list(const CaseNode& n, const std::string& key, std::arra
 }
 }  // namespace
 
+WingSpec wing_level(const std::string& level) {
+  // Grid levels for the AGARD 445.6 runs (docs/agard.md): coarse for CI and the README's
+  // default run, medium and fine about the seed's grids I (330 000 points, 120 x 40 on the
+  // wing) and II (800 000 points, 200 x 60), xcoarse (coarse halved) the fourth level of
+  // the grid study. Keys given beside `level` override it.
+  WingSpec s;
+  if (level == "xcoarse") {
+    s.chord_points = 16, s.near_points = 8, s.far_points = 5, s.span_points = 11, s.beyond_points = 4;
+    s.first_spacing = 0.004;
+  } else if (level == "coarse") {
+    s.chord_points = 31, s.near_points = 15, s.far_points = 9, s.span_points = 21, s.beyond_points = 7;
+  } else if (level == "medium") {
+    s.chord_points = 61, s.near_points = 33, s.far_points = 17, s.span_points = 41, s.beyond_points = 13;
+    s.first_spacing = 0.001;
+  } else if (level == "fine") {
+    s.chord_points = 101, s.near_points = 39, s.far_points = 19, s.span_points = 61, s.beyond_points = 13;
+    s.first_spacing = 0.0005;
+  } else if (level != "default") {
+    throw std::runtime_error(fmt::format("wing grid: no level '{}' (xcoarse, coarse, medium, fine, default)", level));
+  }
+  return s;
+}
+
 Grid grid_from_case(const CaseNode& n) {
   try {
     if (n.has("plot3d")) {
@@ -373,24 +396,7 @@ Grid grid_from_case(const CaseNode& n) {
     n.reject_unknown_keys({"generator", "root_chord", "tip_chord", "semispan", "quarter_chord_sweep", "section", "chord_points",
                            "near_points", "far_points", "span_points", "beyond_points", "first_spacing", "far_field",
                            "span_extent", "span_clustering", "tip_pinch", "level"});
-    WingSpec s;
-    // Grid levels for the AGARD 445.6 runs (docs/agard.md): coarse for CI and the README's
-    // default run, medium and fine about the seed's grids I (330 000 points, 120 x 40 on the
-    // wing) and II (800 000 points, 200 x 60), xcoarse (coarse halved) the fourth level of
-    // the grid study. Keys given beside `level` override it.
-    const std::string level = n.get_choice("level", {"default", "xcoarse", "coarse", "medium", "fine"}, "default");
-    if (level == "xcoarse") {
-      s.chord_points = 16, s.near_points = 8, s.far_points = 5, s.span_points = 11, s.beyond_points = 4;
-      s.first_spacing = 0.004;
-    } else if (level == "coarse") {
-      s.chord_points = 31, s.near_points = 15, s.far_points = 9, s.span_points = 21, s.beyond_points = 7;
-    } else if (level == "medium") {
-      s.chord_points = 61, s.near_points = 33, s.far_points = 17, s.span_points = 41, s.beyond_points = 13;
-      s.first_spacing = 0.001;
-    } else if (level == "fine") {
-      s.chord_points = 101, s.near_points = 39, s.far_points = 19, s.span_points = 61, s.beyond_points = 13;
-      s.first_spacing = 0.0005;
-    }
+    WingSpec s = wing_level(n.get_choice("level", {"default", "xcoarse", "coarse", "medium", "fine"}, "default"));
     s.root_chord = n.get_double("root_chord", s.root_chord);
     s.tip_chord = n.get_double("tip_chord", s.tip_chord);
     s.semispan = n.get_double("semispan", s.semispan);

@@ -312,7 +312,11 @@ TEST(Nozzle, NormalShockStandsWhereTheExitPressurePutsIt) {
 // Supersonic flow into a compression corner: Mach 2 along a slip wall that turns up by
 // theta = 10 degrees at x = 0.5, in a channel 1 high and 1.5 long (the corner's shock meets
 // the slip top wall only past the outlet), one cell thick.
-mesh::Grid corner_grid(int ni, int nj, double theta) {
+// A channel of length L and height 1 over a lower wall y_w(x), ni x nj cells, one cell
+// thick: inlet at x = 0, outlet at x = L, slip walls elsewhere; the grid lines j spaced
+// evenly between the wall and the top.
+template <typename Wall>
+mesh::Grid channel_grid(int ni, int nj, double length, Wall wall) {
   mesh::Grid g;
   mesh::Block b;
   b.ni = ni + 1;
@@ -321,13 +325,17 @@ mesh::Grid corner_grid(int ni, int nj, double theta) {
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j <= nj; ++j)
       for (int i = 0; i <= ni; ++i) {
-        const double x = 1.5 * i / ni, wall = x > 0.5 ? (x - 0.5) * std::tan(theta) : 0.0;
-        b.points.emplace_back(x, wall + (1.0 - wall) * j / nj, 0.05 * k);
+        const double x = length * i / ni, y = wall(x);
+        b.points.emplace_back(x, y + (1.0 - y) * j / nj, 0.05 * k);
       }
   b.faces = {{{Boundary::Inlet, "inlet"}, {Boundary::Outlet, "outlet"}, {Boundary::Slip, ""}, {Boundary::Slip, ""},
               {Boundary::Slip, ""}, {Boundary::Slip, ""}}};
   g.blocks.push_back(b);
   return g;
+}
+
+mesh::Grid corner_grid(int ni, int nj, double theta) {
+  return channel_grid(ni, nj, 1.5, [&](double x) { return x > 0.5 ? (x - 0.5) * std::tan(theta) : 0.0; });
 }
 
 // The weak oblique-shock angle of the theta-beta-M relation (Anderson, Modern Compressible
@@ -415,22 +423,7 @@ struct EntropyError {
   int steps = 0;
 };
 EntropyError bump_entropy_error(int nj) {
-  const int ni = 3 * nj;
-  mesh::Grid g;
-  mesh::Block b;
-  b.ni = ni + 1;
-  b.nj = nj + 1;
-  b.nk = 2;
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j <= nj; ++j)
-      for (int i = 0; i <= ni; ++i) {
-        const double x = 3.0 * i / ni;
-        const double wall = x > 1 && x < 2 ? 0.05 * std::pow(std::sin(M_PI * (x - 1)), 2) : 0.0;
-        b.points.emplace_back(x, wall + (1.0 - wall) * j / nj, 0.05 * k);
-      }
-  b.faces = {{{Boundary::Inlet, "inlet"}, {Boundary::Outlet, "outlet"}, {Boundary::Slip, ""}, {Boundary::Slip, ""},
-              {Boundary::Slip, ""}, {Boundary::Slip, ""}}};
-  g.blocks.push_back(b);
+  const mesh::Grid g = channel_grid(3 * nj, nj, 3.0, [](double x) { return x > 1 && x < 2 ? 0.05 * std::pow(std::sin(M_PI * (x - 1)), 2) : 0.0; });
   const double gm = 1.4, p0 = 1e5, T0 = 300, M = 0.5;
   GasSettings s;
   s.inviscid = true;

@@ -18,11 +18,7 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   GasFields& now = q.now;
   const GasBoundaryState& bs = q.boundary;
   const double cp = s.gas.cp();
-  A_.owner = &mesh.owner;
-  A_.neighbour = &mesh.neighbour;
-  A_.cell_faces = &mesh.cell_faces;
-  A_.resize(N, F);
-  A_.zero();
+  reset_matrix(mesh, A_);
   face_viscosity(mesh, s, now, mu_);
   gamma_.resize(mu_.size());
   for (std::size_t f = 0; f < mu_.size(); ++f) gamma_[f] = mu_[f] / s.gas.prandtl;  // k / c_p

@@ -25,11 +25,7 @@ Eigen::Matrix3d face_stress(double mu, const Eigen::Matrix3d& G) {
 void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax) {
   const std::size_t N = mesh.cells(), F = mesh.faces();
   const GasFields& u = q.now;
-  A_.owner = &mesh.owner;
-  A_.neighbour = &mesh.neighbour;
-  A_.cell_faces = &mesh.cell_faces;
-  A_.resize(N, F);
-  A_.zero();
+  reset_matrix(mesh, A_);
   face_viscosity(mesh, s, u, mu_face_);
   add_upwind_convection_diffusion(mesh, u.mflux, mu_face_, A_, ConvectionForm::Convective);
   const bool bounded = s.convection == Convection::VanLeer;

@@ -146,11 +146,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // The p' equation: d(psi p')/dt J + sum_f [psi_up U* p'_up - rho_f D_f (p'_N - p'_P)] = -imbalance.
   // Convection of p' (the density change) and diffusion (the velocity change): elliptic
   // at low Mach numbers, hyperbolic at high ones.
-  L_.owner = &mesh.owner;
-  L_.neighbour = &mesh.neighbour;
-  L_.cell_faces = &mesh.cell_faces;
-  L_.resize(N, F);
-  L_.zero();
+  reset_matrix(mesh, L_);
   auto psi = [&](std::size_t c) { return s.gas.psi(now.T[c]); };
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);

@@ -52,6 +52,15 @@ void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, 
                               const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, bool bounded,
                               std::vector<double>& source);
 
+// An empty system on the mesh's addressing (cell-parallel products and block DILU).
+inline void reset_matrix(const FvMesh& mesh, LduMatrix& A) {
+  A.owner = &mesh.owner;
+  A.neighbour = &mesh.neighbour;
+  A.cell_faces = &mesh.cell_faces;
+  A.resize(mesh.cells(), mesh.faces());
+  A.zero();
+}
+
 // Linear interpolation of a cell field to interior face f.
 inline double interpolate(const FvMesh& mesh, const std::vector<double>& q, std::size_t f) {
   return mesh.weight[f] * q[static_cast<std::size_t>(mesh.owner[f])] +

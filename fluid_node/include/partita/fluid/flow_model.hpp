@@ -52,6 +52,14 @@ class FlowModel {
   virtual void restore_state(const std::vector<std::uint8_t>& state) = 0;
 };
 
+// A case-file key [x, y, z], or fallback if absent (errors name the key).
+inline Eigen::Vector3d vector3_key(const CaseNode& n, const std::string& key, const Eigen::Vector3d& fallback) {
+  if (!n.has(key)) return fallback;
+  const auto v = n.get_double_list(key);
+  if (v.size() != 3) n.fail(key, "needs three values [x, y, z]");
+  return {v[0], v[1], v[2]};
+}
+
 // From nodes.<fluid>: flow.model (incompressible | compressible) and that model's keys.
 // `free_stream` (speed or Mach number, angle of attack) is read here too: it gives the far
 // field, the initial flow and the coefficients' reference velocity and directions.

@@ -65,6 +65,9 @@ struct WingSpec {
   double span_clustering = 2.0;   // tanh clustering towards the tip
   double tip_pinch = 0.02;        // fraction of the semispan over which the thickness pinches to 0
 };
+// The AGARD runs' grid levels (docs/agard.md): "xcoarse", "coarse", "medium", "fine", or
+// "default" (WingSpec's own). Throws naming the level if there is no such.
+WingSpec wing_level(const std::string& level);
 // NACA 65A004 ordinates (AGARD-R-765), trailing edge closed.
 void naca65a004(std::vector<double>& x, std::vector<double>& z);
 Grid swept_wing_grid(const WingSpec& spec);
