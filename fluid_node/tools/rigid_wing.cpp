@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--outer", outer, "outer iterations per pseudo-step")->capture_default_str();
   app.add_option("--tolerance", tolerance, "stop when C_L changes less than this per 10 steps")->capture_default_str();
   app.add_option("--threads", threads, "threads")->capture_default_str();
+  std::string convection = "van-leer";
+  app.add_option("--convection", convection, "van-leer or upwind")->check(CLI::IsMember({"van-leer", "upwind"}))->capture_default_str();
   app.add_option("--cp", cp_file, "write the wall pressure coefficient (x, y, z, cp, patch) to this CSV");
   double pitch = 0.0, frequency = 14.0;
   int per_cycle = 100, cycles = 2, unsteady_outer = 20;
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   fluid::GasSettings s;
   s.inviscid = true;
   s.outer_iterations = outer;
+  if (convection == "upwind") s.convection = fluid::Convection::Upwind;
   if (pitch != 0.0) {  // BDF2 throughout: the pseudo-steps do not mind
     s.time_scheme = fluid::TimeScheme::Bdf2;
     s.gcl = fluid::Gcl::SecondOrderImplicit;
@@ -145,7 +148,9 @@ int main(int argc, char** argv) {
       a_l += 2.0 / per_cycle * cl * std::sin(omega * t), b_l += 2.0 / per_cycle * cl * std::cos(omega * t);
       a_m += 2.0 / per_cycle * cm * std::sin(omega * t), b_m += 2.0 / per_cycle * cm * std::cos(omega * t);
     }
-    if (k % (per_cycle / 10) == 0) std::printf("t %.5f: theta %.4f deg, C_L %.5f, C_M %.5f, outer %d\n", t, pitch * std::sin(omega * t), cl, cm, st.iterations);
+    if (k % (per_cycle / 10) == 0)
+      std::printf("t %.5f: theta %.4f deg, C_L %.5f, C_M %.5f, outer %d, residuals %.1e %.1e %.1e\n", t, pitch * std::sin(omega * t), cl,
+                  cm, st.iterations, st.momentum_residual, st.continuity, st.energy_residual);
   }
   const double per_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / (per_cycle * cycles);
   std::printf("first harmonics over the last cycle, per radian of pitch: C_L %.4f in phase, %.4f in quadrature (|.| %.4f, phase %.2f "
