@@ -62,10 +62,8 @@ int main(int argc, char** argv) {
   fluid::GasSolver solver(grid, s);
   solver.set_uniform(u, p, T);
   const auto& m = solver.mesh();
-  double smallest = 1e300;
-  for (std::size_t c = 0; c < m.cells(); ++c) smallest = std::min(smallest, std::cbrt(m.volume[c]));
-  // The smallest cell's size is its thinnest side: volume over the largest face.
-  const double dt = courant * solver.courant_number(1.0, true) > 0 ? courant / solver.courant_number(1.0, true) : 1e-5;
+  // The acoustic Courant number is linear in dt: its value at dt = 1 is the inverse step.
+  const double dt = courant / solver.courant_number(1.0, true);
   std::printf("AGARD 445.6 rigid, Euler, %s grid: %zu cells; M %.3f, alpha %.2f deg, rho %.4f, p %.1f Pa, T %.2f K, U %.1f m/s; "
               "pseudo-step %.3g s (acoustic Courant %.0f)\n",
               level.c_str(), m.cells(), mach, alpha, density, p, T, U, dt, courant);
@@ -113,7 +111,6 @@ int main(int argc, char** argv) {
       }
     }
   }
-  (void)smallest;
   if (pitch == 0.0) return 0;
   // Harmonic pitch theta = theta_a sin(omega t) about the y axis through the root mid-chord.
   const double omega = 2 * M_PI * frequency, amplitude = pitch * M_PI / 180.0, step_dt = 1.0 / frequency / per_cycle;

@@ -11,7 +11,6 @@ namespace partita::fluid {
 
 CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettings& s, const GasLevels& q,
                                              const MomentumEquation& momentum, double relax_pressure, double relax_velocity) {
-  (void)relax_velocity;
   const std::size_t N = mesh.cells(), F = mesh.faces(), B = mesh.boundary_faces();
   GasFields& now = q.now;
   const GasBoundaryState& bs = q.boundary;
@@ -118,7 +117,8 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   }
   // Mass imbalance of the predicted fluxes: d(rho J)/dt + sum m*.
   rhs_.assign(N, 0.0);
-  std::vector<double> scale(N, 0.0);
+  auto& scale = scale_;
+  scale.assign(N, 0.0);
   for (std::size_t f = 0; f < F; ++f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const double m = rhof_[f] * U_[f];

@@ -13,6 +13,11 @@
 
 namespace partita::fluid {
 
+// The schemes both flow solvers offer: the convected face value (Central: linear
+// interpolation, unbounded) and the momentum interpolation of the face fluxes.
+enum class Convection { Upwind, Hybrid, VanLeer, Central };
+enum class Interpolation { RhieChow, TimeStepIndependent };
+
 // Gauss gradient: the sum over a cell's faces of the linearly interpolated value times
 // the outward area, over the geometric volume (seed eq. 3-53's metric form).
 void gauss_gradient(const FvMesh& mesh, const std::vector<double>& phi, const std::vector<double>& boundary,

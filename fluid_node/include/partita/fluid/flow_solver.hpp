@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "partita/fluid/discretization.hpp"
 #include "partita/fluid/fv_mesh.hpp"
 #include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
@@ -29,8 +30,6 @@
 namespace partita::fluid {
 
 enum class Algorithm { Simple, Piso };
-enum class Convection { Upwind, Hybrid, VanLeer, Central };  // Central: linear interpolation (unbounded)
-enum class Interpolation { RhieChow, TimeStepIndependent };
 enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle
 
 // Boundary data of one patch: the velocity of a lid, inlet or far field, the pressure of

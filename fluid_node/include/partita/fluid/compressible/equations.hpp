@@ -76,7 +76,7 @@ class PressureCorrection {
 
  private:
   LduMatrix L_;
-  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pb_, rAt_, diag_t_;
+  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pb_, rAt_, diag_t_, scale_;
   std::vector<Eigen::Vector3d> gp_, grho_, gpc_;
   std::array<std::vector<double>, 3> rest_;
 };

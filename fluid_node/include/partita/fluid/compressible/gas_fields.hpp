@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "partita/fluid/compressible/gas.hpp"
-#include "partita/fluid/flow_solver.hpp"
+#include "partita/fluid/discretization.hpp"
 #include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
 
