@@ -25,40 +25,52 @@ void gauss_gradient(const FvMesh& mesh, const std::vector<double>& phi, const st
 void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
                                      LduMatrix& A, ConvectionForm form) {
   const bool diffusion = !gamma.empty(), convective = form == ConvectionForm::Convective;
-  for (std::size_t f = 0; f < mesh.faces(); ++f) {
-    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
-    const double mf = m[f];
-    const double D = diffusion ? gamma[f] * orthogonal_coefficient(mesh.area[f], mesh.delta[f]) : 0.0;
-    A.diag[o] += (convective ? std::max(-mf, 0.0) : std::max(mf, 0.0)) + D;
-    A.upper[f] += std::min(mf, 0.0) - D;
-    A.diag[n] += (convective ? std::max(mf, 0.0) : std::max(-mf, 0.0)) + D;
-    A.lower[f] += std::min(-mf, 0.0) - D;
-  }
+  auto D = [&](std::size_t f) { return diffusion ? gamma[f] * orthogonal_coefficient(mesh.area[f], mesh.delta[f]) : 0.0; };
+  parallel_for(mesh.faces(), [&](std::size_t f) {
+    const double mf = m[f], d = D(f);
+    A.upper[f] += std::min(mf, 0.0) - d;
+    A.lower[f] += std::min(-mf, 0.0) - d;
+  });
+  gather_faces(
+      mesh, A.diag, [&](std::size_t f, double& s) { s += (convective ? std::max(m[f], 0.0) : std::max(-m[f], 0.0)) + D(f); },
+      [&](std::size_t f, double& s) { s += (convective ? std::max(-m[f], 0.0) : std::max(m[f], 0.0)) + D(f); });
 }
 
 void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
                               const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, bool bounded,
                               std::vector<double>& source) {
   const bool diffusion = !gamma.empty();
-  for (std::size_t f = 0; f < mesh.faces(); ++f) {
+  // Each face's two terms first (face-parallel), then gathered by the cells.
+  thread_local std::vector<double> tl_convection, tl_diffusion;  // kept between calls; used through references
+  auto& convection = tl_convection;
+  auto& nonorth = tl_diffusion;
+  convection.resize(mesh.faces());
+  nonorth.resize(mesh.faces());
+  parallel_for(mesh.faces(), [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const double mf = m[f];
     if (bounded && mf != 0.0) {
       const bool from_owner = mf > 0;
       const std::size_t C = from_owner ? o : n, D = from_owner ? n : o;
       const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
-      const double correction = mf * van_leer_correction(phi[C], phi[D], grad[C], dCD);
-      source[o] -= correction;
-      source[n] += correction;
+      convection[f] = mf * van_leer_correction(phi[C], phi[D], grad[C], dCD);
     }
     if (diffusion) {
       const Eigen::Vector3d& S = mesh.area[f];
       const double k = orthogonal_coefficient(S, mesh.delta[f]);
-      const double nonorth = gamma[f] * (S - k * mesh.delta[f]).dot(interpolate(mesh, grad, f));
-      source[o] += nonorth;
-      source[n] -= nonorth;
+      nonorth[f] = gamma[f] * (S - k * mesh.delta[f]).dot(interpolate(mesh, grad, f));
     }
-  }
+  });
+  gather_faces(
+      mesh, source,
+      [&](std::size_t f, double& s) {
+        if (bounded && m[f] != 0.0) s += convection[f];
+        if (diffusion) s -= nonorth[f];
+      },
+      [&](std::size_t f, double& s) {
+        if (bounded && m[f] != 0.0) s -= convection[f];
+        if (diffusion) s += nonorth[f];
+      });
 }
 
 }  // namespace partita::fluid

@@ -31,4 +31,21 @@ inline mesh::Grid moved(const mesh::Grid& ref, int step) {
   return g;
 }
 
+// A skewed unit box in two blocks, 67 200 cells (two blocks of the block-parallel DILU and
+// assembly), for the tests that compare runs on 1 and 2 threads; and a smooth motion of
+// its points, growing with the step n.
+inline mesh::BoxSpec two_block_box() {
+  mesh::BoxSpec box;
+  box.points = {49, 41, 36};
+  box.blocks = {2, 1, 1};
+  box.skew_degrees = 15.0;
+  return box;
+}
+inline mesh::Grid bumped(const mesh::Grid& ref, int n) {
+  mesh::Grid g = ref;
+  for (auto& b : g.blocks)
+    for (auto& p : b.points) p.x() += 0.002 * std::sin(M_PI * p.x()) * std::sin(M_PI * p.y()) * std::sin(M_PI * p.z()) * n;
+  return g;
+}
+
 }  // namespace partita::fluid::testing

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "partita/fluid/compressible/gas_solver.hpp"
@@ -745,6 +746,53 @@ TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   EXPECT_LT(difference, 0.015);
   EXPECT_LT(std::abs(e.u_error - ei.u_error), 0.01);
   EXPECT_LT(std::abs(e.v_error - ei.v_error), 0.01);
+}
+
+TEST(GasSolver, StepsDoNotDependOnTheThreadCount) {
+  // Viscous Mach 0.5 flow on a skewed two-block box of 67 200 cells (two blocks of the
+  // block DILU; every cell and face loop above the threads' threshold) with a far field
+  // and an isothermal wall, its points moved every step, two BDF2 steps of three outer
+  // iterations: the fields are the same bit for bit on 1 and 2 threads.
+  mesh::BoxSpec box = testing::two_block_box();
+  for (auto& f : box.faces) f = {Boundary::FarField, ""};
+  box.faces[2] = {Boundary::Wall, "wall"};
+  const mesh::Grid reference = mesh::box_grid(box);
+  const double T0 = 300, p0 = 1e5;
+  const Eigen::Vector3d u0 = 0.5 * std::sqrt(1.4 * 287.05 * T0) * Eigen::Vector3d(1.0, 0.2, 0.1).normalized();
+  std::vector<std::vector<double>> runs;
+  for (int threads : {1, 2}) {
+    GasSettings s;
+    s.gas.viscosity_ref = 1e-2;  // Re about 2e4 on the box: the viscous terms matter
+    s.time_scheme = TimeScheme::Bdf2;
+    s.gcl = Gcl::SecondOrderImplicit;
+    s.outer_iterations = 3;
+    s.threads = threads;
+    s.patches["far-field"] = {GasCondition::FarField, u0, p0, T0};
+    s.patches["wall"] = {GasCondition::IsothermalWall, Eigen::Vector3d::Zero(), 0.0, 330.0};
+    GasSolver solver(reference, s);
+    ASSERT_GE(solver.mesh().cells(), 2 * kBlockCells);
+    solver.set_state([&](const Eigen::Vector3d& x) {
+      return GasCellState{u0 * (1 - std::exp(-10 * x.z())), p0 * (1 + 0.02 * std::exp(-20 * (x - Eigen::Vector3d(0.5, 0.5, 0.5)).squaredNorm())), T0};
+    });
+    for (int n = 1; n <= 2; ++n) {
+      const mesh::Grid g = testing::bumped(reference, n);
+      solver.step(2e-5, &g);
+    }
+    const GasFields& q = solver.fields();
+    std::vector<double> all;
+    for (const auto* v : {&q.p, &q.T, &q.rho, &q.H, &q.u[0], &q.u[1], &q.u[2], &q.mflux, &q.vflux, &q.bmflux, &q.bvflux})
+      all.insert(all.end(), v->begin(), v->end());
+    std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the bytes: the same answer across code changes
+    for (const double x : all) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      hash = (hash ^ bits) * 1099511628211ull;
+    }
+    std::printf("%d thread(s): fields' hash %016llx\n", threads, static_cast<unsigned long long>(hash));
+    runs.push_back(std::move(all));
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t i = 0; i < runs[0].size(); ++i) ASSERT_EQ(runs[0][i], runs[1][i]) << i;
 }
 
 }  // namespace

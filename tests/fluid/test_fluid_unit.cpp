@@ -281,20 +281,11 @@ TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
   // A cavity on a skewed two-block grid of 67 200 cells (two blocks of the block-parallel
   // momentum assembly and DILU), moved every step, with an outlet (the fixed-pressure
   // terms): PISO and SIMPLE give the same fields bit for bit on 1 and 2 threads.
-  mesh::BoxSpec box;
-  box.points = {49, 41, 36};
-  box.blocks = {2, 1, 1};
-  box.skew_degrees = 15.0;
+  mesh::BoxSpec box = testing::two_block_box();
   for (auto& f : box.faces) f = {Boundary::Wall, ""};
   box.faces[3] = {Boundary::Lid, "lid"};
   box.faces[1] = {Boundary::Outlet, ""};
   const mesh::Grid reference = mesh::box_grid(box);
-  auto grid_at = [&](int n) {
-    mesh::Grid g = reference;
-    for (auto& b : g.blocks)
-      for (auto& p : b.points) p.x() += 0.002 * std::sin(M_PI * p.x()) * std::sin(M_PI * p.y()) * std::sin(M_PI * p.z()) * n;
-    return g;
-  };
   for (auto algorithm : {Algorithm::Piso, Algorithm::Simple}) {
     std::vector<std::vector<double>> pressures;
     std::vector<Eigen::Vector3d> velocity;
@@ -307,7 +298,7 @@ TEST(FlowSolver, StepsDoNotDependOnTheThreadCount) {
       FlowSolver f(reference, s);
       ASSERT_GE(f.mesh().cells(), 2 * kBlockCells);
       for (int n = 1; n <= 2; ++n) {
-        const mesh::Grid g = grid_at(n);
+        const mesh::Grid g = testing::bumped(reference, n);
         f.step(0.02, &g);
       }
       pressures.push_back(f.pressure());

@@ -21,13 +21,13 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   reset_matrix(mesh, A_);
   face_viscosity(mesh, s, now, mu_);
   gamma_.resize(mu_.size());
-  for (std::size_t f = 0; f < mu_.size(); ++f) gamma_[f] = mu_[f] / s.gas.prandtl;  // k / c_p
+  parallel_for(mu_.size(), [&](std::size_t f) { gamma_[f] = mu_[f] / s.gas.prandtl; });  // k / c_p
   add_upwind_convection_diffusion(mesh, now.mflux, gamma_, A_, ConvectionForm::Convective);
   gauss_gradient(mesh, now.H, bs.H, gH_);
   source_.assign(N, 0.0);
   add_deferred_corrections(mesh, now.mflux, gamma_, now.H, gH_, s.convection == Convection::VanLeer, source_);
   K_.resize(N);
-  for (std::size_t c = 0; c < N; ++c) K_[c] = 0.5 * now.velocity(c).squaredNorm();
+  parallel_for(N, [&](std::size_t c) { K_[c] = 0.5 * now.velocity(c).squaredNorm(); });
   if (!s.inviscid) {
     // The conduction of h, not H: minus the diffusion of the kinetic energy K; and the
     // work of the viscous stress, (tau_f u_f) . S.
@@ -36,7 +36,8 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
     gauss_gradient(mesh, K_, Kb_, gK_);
     for (int c = 0; c < 3; ++c)
       gauss_gradient(mesh, now.u[static_cast<std::size_t>(c)], bs.u[static_cast<std::size_t>(c)], gu_[static_cast<std::size_t>(c)]);
-    for (std::size_t f = 0; f < F; ++f) {
+    face_.resize(F);
+    parallel_for(F, [&](std::size_t f) {
       const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
       const Eigen::Vector3d& S = mesh.area[f];
       const Eigen::Vector3d& d = mesh.delta[f];
@@ -49,9 +50,10 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
         uf(c) = interpolate(mesh, now.u[static_cast<std::size_t>(c)], f);
       }
       const double work = (face_stress(mu_[f], G) * uf).dot(S);
-      source_[o] += work - conductionK;
-      source_[n] -= work - conductionK;
-    }
+      face_[f] = work - conductionK;
+    });
+    gather_faces(
+        mesh, source_, [&](std::size_t f, double& x) { x -= face_[f]; }, [&](std::size_t f, double& x) { x += face_[f]; });
   }
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
@@ -68,28 +70,30 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   if (!q.time.steady) {
     const double dt = q.time.dt;
     const GridMotion& g = q.motion;
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       // d(rho H J)/dt less H d(rho J)/dt, as for momentum.
       A_.diag[c] -= (q.time.a1 * q.old.rho[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * g.J_old2[c]) / dt;
       source_[c] -= (q.time.a1 * q.old.rho[c] * q.old.H[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * q.old2.H[c] * g.J_old2[c]) / dt;
       source_[c] += (q.time.a0 * now.p[c] * g.J[c] + q.time.a1 * q.old.p[c] * g.J_old[c] + q.time.a2 * q.old2.p[c] * g.J_old2[c]) / dt;
-    }
+    });
     // The work of the moving faces, sum p_f G_f (the total energy flux through a face
     // moving with the grid is rho E (u - x') + p u = rho H (u - x') + p x').
-    for (std::size_t f = 0; f < F; ++f) {
-      if (g.flux[f] == 0.0) continue;
-      const double w = interpolate(mesh, now.p, f) * g.flux[f];
-      source_[static_cast<std::size_t>(mesh.owner[f])] -= w;
-      source_[static_cast<std::size_t>(mesh.neighbour[f])] += w;
-    }
+    gather_faces(
+        mesh, source_,
+        [&](std::size_t f, double& x) {
+          if (g.flux[f] != 0.0) x += interpolate(mesh, now.p, f) * g.flux[f];
+        },
+        [&](std::size_t f, double& x) {
+          if (g.flux[f] != 0.0) x -= interpolate(mesh, now.p, f) * g.flux[f];
+        });
     for (std::size_t f = 0; f < B; ++f) source_[static_cast<std::size_t>(mesh.boundary_owner[f])] -= bs.p[f] * g.bflux[f];
   }
   if (relax < 1.0)
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       const double d0 = A_.diag[c];
       A_.diag[c] = d0 / relax;
       source_[c] += (1 - relax) / relax * d0 * now.H[c];
-    }
+    });
   // The convergence measure: sum |b - A H| over sum a_P times the range of H or the largest
   // kinetic energy (OpenFOAM's normalization is round-off over round-off where H is nearly
   // uniform, as in steady inviscid flow, so the outer iterations never ended there).

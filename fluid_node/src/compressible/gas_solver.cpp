@@ -69,11 +69,11 @@ void GasSolver::move_grid(double dt, const mesh::Grid& grid) {
   // u_f . (S^{n+1} - S^n), so that the momentum interpolation compares fluxes of one
   // geometry (the level before last was carried to S^n in the step before).
   for (GasFields* level : {&now_, &old_, &old2_}) {
-    for (std::size_t f = 0; f < mesh_.faces(); ++f) {
+    parallel_for(mesh_.faces(), [&](std::size_t f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const double w = mesh_.weight[f];
       level->vflux[f] += (w * level->velocity(o) + (1 - w) * level->velocity(n)).dot(mesh_.area[f] - motion_.area_before[f]);
-    }
+    });
     for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
       level->bvflux[f] += level->velocity(static_cast<std::size_t>(mesh_.boundary_owner[f]))
                               .dot(mesh_.boundary_area[f] - motion_.barea_before[f]);
@@ -147,16 +147,18 @@ void GasSolver::extrapolate_start() {
   // the outer iterations then begin an order of dt closer to the answer. Where the
   // extrapolation would more than halve p, T or rho (a shock passing), the cell keeps q^n.
   const std::size_t N = mesh_.cells();
-  for (std::size_t c = 0; c < N; ++c) {
+  parallel_for(N, [&](std::size_t c) {
     auto ahead = [&](const std::vector<double>& a, const std::vector<double>& b) { return 2 * a[c] - b[c]; };
     const double p = ahead(old_.p, old2_.p), T = ahead(old_.T, old2_.T), rho = ahead(old_.rho, old2_.rho);
-    if (!(p > 0.5 * old_.p[c] && T > 0.5 * old_.T[c] && rho > 0.5 * old_.rho[c])) continue;
+    if (!(p > 0.5 * old_.p[c] && T > 0.5 * old_.T[c] && rho > 0.5 * old_.rho[c])) return;
     now_.p[c] = p, now_.T[c] = T, now_.rho[c] = rho, now_.H[c] = ahead(old_.H, old2_.H);
     for (std::size_t k = 0; k < 3; ++k) now_.u[k][c] = ahead(old_.u[k], old2_.u[k]);
-  }
+  });
   for (auto flux : {&GasFields::mflux, &GasFields::vflux, &GasFields::bmflux, &GasFields::bvflux}) {
     auto& x = now_.*flux;
-    for (std::size_t f = 0; f < x.size(); ++f) x[f] = 2 * (old_.*flux)[f] - (old2_.*flux)[f];
+    const auto& a = old_.*flux;
+    const auto& b = old2_.*flux;
+    parallel_for(x.size(), [&](std::size_t f) { x[f] = 2 * a[f] - b[f]; });
   }
 }
 
@@ -172,14 +174,18 @@ double GasSolver::mach(std::size_t c) const { return now_.velocity(c).norm() / s
 double GasSolver::courant_number(double dt, bool acoustic, std::size_t* where) const {
   std::vector<double> out(mesh_.cells(), 0.0);
   auto add = [&](std::size_t c, double U, const Eigen::Vector3d& S) {  // U relative to the grid
-    out[c] += std::abs(U) + (acoustic ? settings_.gas.sound_speed(now_.T[c]) * S.norm() : 0.0);
+    return std::abs(U) + (acoustic ? settings_.gas.sound_speed(now_.T[c]) * S.norm() : 0.0);
   };
-  for (std::size_t f = 0; f < mesh_.faces(); ++f) {
-    add(static_cast<std::size_t>(mesh_.owner[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]);
-    add(static_cast<std::size_t>(mesh_.neighbour[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]);
+  gather_faces(
+      mesh_, out,
+      [&](std::size_t f, double& x) {
+        x += add(static_cast<std::size_t>(mesh_.neighbour[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]);
+      },
+      [&](std::size_t f, double& x) { x += add(static_cast<std::size_t>(mesh_.owner[f]), now_.vflux[f] - motion_.flux[f], mesh_.area[f]); });
+  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    out[P] += add(P, now_.bvflux[f] - motion_.bflux[f], mesh_.boundary_area[f]);
   }
-  for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f)
-    add(static_cast<std::size_t>(mesh_.boundary_owner[f]), now_.bvflux[f] - motion_.bflux[f], mesh_.boundary_area[f]);
   double c = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const double ci = 0.5 * out[i] * dt / motion_.J[i];

@@ -15,7 +15,7 @@ void face_viscosity(const FvMesh& mesh, const GasSettings& s, const GasFields& q
     return;
   }
   mu.resize(mesh.faces());
-  for (std::size_t f = 0; f < mesh.faces(); ++f) mu[f] = s.gas.viscosity(interpolate(mesh, q.T, f));
+  parallel_for(mesh.faces(), [&](std::size_t f) { mu[f] = s.gas.viscosity(interpolate(mesh, q.T, f)); });
 }
 
 Eigen::Matrix3d face_stress(double mu, const Eigen::Matrix3d& G) {
@@ -42,23 +42,23 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
       deferred_[k] = source_[k];
       continue;
     }
-    for (std::size_t i = 0; i < N; ++i) {
+    parallel_for(N, [&](std::size_t i) {
       deferred_[k][i] += s.relax_deferred * (source_[k][i] - deferred_[k][i]);
       source_[k][i] = deferred_[k][i];
-    }
+    });
   }
   if (!s.inviscid) {
     // The rest of the Newtonian stress, mu (grad u^T - 2/3 div u I) . S, explicit.
-    for (std::size_t f = 0; f < F; ++f) {
-      const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+    stress_.resize(F);
+    parallel_for(F, [&](std::size_t f) {
       Eigen::Matrix3d G;
       for (int c = 0; c < 3; ++c) G.row(c) = interpolate(mesh, grad_[static_cast<std::size_t>(c)], f).transpose();
-      const Eigen::Vector3d extra = mu_face_[f] * (G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity()) * mesh.area[f];
-      for (int c = 0; c < 3; ++c) {
-        source_[static_cast<std::size_t>(c)][o] += extra(c);
-        source_[static_cast<std::size_t>(c)][n] -= extra(c);
-      }
-    }
+      stress_[f] = mu_face_[f] * (G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity()) * mesh.area[f];
+    });
+    for (int c = 0; c < 3; ++c)
+      gather_faces(
+          mesh, source_[static_cast<std::size_t>(c)], [&](std::size_t f, double& x) { x -= stress_[f](c); },
+          [&](std::size_t f, double& x) { x += stress_[f](c); });
   }
   for (std::size_t f = 0; f < mesh.boundary_faces(); ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
@@ -80,23 +80,23 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
   cr_.assign(N, 0.0);
   if (!q.time.steady) {
     const double dt = q.time.dt;
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       c1_[c] = -q.time.a1 * q.old.rho[c] * q.motion.J_old[c] / dt;
       c2_[c] = -q.time.a2 * q.old2.rho[c] * q.motion.J_old2[c] / dt;
       A_.diag[c] += c1_[c] + c2_[c];
       for (int k = 0; k < 3; ++k)
         source_[static_cast<std::size_t>(k)][c] += c1_[c] * q.old.u[static_cast<std::size_t>(k)][c] + c2_[c] * q.old2.u[static_cast<std::size_t>(k)][c];
-    }
+    });
   }
   if (relax < 1.0)
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       const double d0 = A_.diag[c];
       A_.diag[c] = d0 / relax;
       cr_[c] = (1 - relax) * A_.diag[c];
       for (int k = 0; k < 3; ++k) source_[static_cast<std::size_t>(k)][c] += cr_[c] * q.prev.u[static_cast<std::size_t>(k)][c];
-    }
+    });
   rAU_.resize(N);
-  for (std::size_t c = 0; c < N; ++c) rAU_[c] = mesh.volume[c] / A_.diag[c];
+  parallel_for(N, [&](std::size_t c) { rAU_[c] = mesh.volume[c] / A_.diag[c]; });
 }
 
 double MomentumEquation::solve(const FvMesh& mesh, const GasSettings& s, GasFields& now, const std::vector<double>& pb) {
@@ -107,7 +107,7 @@ double MomentumEquation::solve(const FvMesh& mesh, const GasSettings& s, GasFiel
   double sum = 0, scale = 0;
   for (int c = 0; c < 3; ++c) {
     b_.resize(mesh.cells());
-    for (std::size_t i = 0; i < b_.size(); ++i) b_[i] = source_[static_cast<std::size_t>(c)][i] - mesh.volume[i] * gp_[i](c);
+    parallel_for(b_.size(), [&](std::size_t i) { b_[i] = source_[static_cast<std::size_t>(c)][i] - mesh.volume[i] * gp_[i](c); });
     const auto r = solve_bicgstab_dilu(A_, now.u[static_cast<std::size_t>(c)], b_, s.momentum_solver);
     if (!std::isfinite(r.final_residual))
       throw std::runtime_error("compressible flow solver diverged (momentum residual is not finite): reduce the time step");
@@ -123,13 +123,13 @@ void MomentumEquation::update_hbya(const FvMesh& mesh, const GasFields& now) {
     auto& h = hbya_[static_cast<std::size_t>(q)];
     const auto& u = now.u[static_cast<std::size_t>(q)];
     h.resize(N);
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       double s = source_[static_cast<std::size_t>(q)][c];
       mesh.cell_faces.for_faces(
           c, [&](std::size_t f) { s -= A_.lower[f] * u[static_cast<std::size_t>(mesh.owner[f])]; },
           [&](std::size_t f) { s -= A_.upper[f] * u[static_cast<std::size_t>(mesh.neighbour[f])]; });
       h[c] = s / A_.diag[c];
-    }
+    });
   }
 }
 

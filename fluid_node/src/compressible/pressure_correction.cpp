@@ -25,13 +25,11 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   const bool simplec = s.consistent && relax_velocity < 1.0;
   rAt_.resize(N);
   diag_t_.resize(N);
-  for (std::size_t c = 0; c < N; ++c) diag_t_[c] = A.diag[c];
+  diag_t_ = A.diag;
   if (simplec)
-    for (std::size_t f = 0; f < F; ++f) {
-      diag_t_[static_cast<std::size_t>(mesh.owner[f])] += A.upper[f];
-      diag_t_[static_cast<std::size_t>(mesh.neighbour[f])] += A.lower[f];
-    }
-  for (std::size_t c = 0; c < N; ++c) rAt_[c] = mesh.volume[c] / diag_t_[c];
+    gather_faces(
+        mesh, diag_t_, [&](std::size_t f, double& d) { d += A.lower[f]; }, [&](std::size_t f, double& d) { d += A.upper[f]; });
+  parallel_for(N, [&](std::size_t c) { rAt_[c] = mesh.volume[c] / diag_t_[c]; });
   // Face volume fluxes U* by momentum interpolation with the current pressure (METHOD.md
   // §2): Rhie-Chow, or the time-step-independent variant (seed eq. 3-67) in which the
   // old-level and relaxation parts of H are replaced on the face by the same coefficients
@@ -41,13 +39,16 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
       auto& r = rest_[static_cast<std::size_t>(c)];
       r.resize(N);
       const auto k = static_cast<std::size_t>(c);
-      for (std::size_t i = 0; i < N; ++i)
+      parallel_for(N, [&](std::size_t i) {
         r[i] = A.diag[i] * hbya[k][i] - momentum.c_old()[i] * q.old.u[k][i] - momentum.c_old2()[i] * q.old2.u[k][i] -
                momentum.c_relax()[i] * q.prev.u[k][i];
+      });
     }
+  // Relative to the grid: F = U - G drives the mass flux and its upwinding.
+  const GridMotion& g = q.motion;
   U_.resize(F);
   D_.resize(F);
-  for (std::size_t f = 0; f < F; ++f) {
+  parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const Eigen::Vector3d& S = mesh.area[f];
     const Eigen::Vector3d& d = mesh.delta[f];
@@ -71,11 +72,9 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     }
     U -= rAUf * (k * (now.p[n] - now.p[o]) + (S - k * d).dot(interpolate(mesh, gp_, f)));
     U_[f] = U;
+    U_[f] -= g.flux[f];
     D_[f] = rAtf * k;
-  }
-  // Relative to the grid: F = U - G drives the mass flux and its upwinding.
-  const GridMotion& g = q.motion;
-  for (std::size_t f = 0; f < F; ++f) U_[f] -= g.flux[f];
+  });
   bU_.assign(B, 0.0);
   bD_.assign(B, 0.0);
   for (std::size_t f = 0; f < B; ++f) {
@@ -103,13 +102,13 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // Face densities, upwind with the bounded second-order correction.
   gauss_gradient(mesh, now.rho, bs.rho, grho_);
   rhof_.resize(F);
-  for (std::size_t f = 0; f < F; ++f) {
+  parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const bool from_owner = U_[f] >= 0;
     const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
     const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
     rhof_[f] = now.rho[C] + (bounded ? van_leer_correction(now.rho[C], now.rho[Dn], grho_[C], dCD) : 0.0);
-  }
+  });
   brho_.resize(B);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
@@ -119,14 +118,10 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   rhs_.assign(N, 0.0);
   auto& scale = scale_;
   scale.assign(N, 0.0);
-  for (std::size_t f = 0; f < F; ++f) {
-    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
-    const double m = rhof_[f] * U_[f];
-    rhs_[o] -= m;
-    rhs_[n] += m;
-    scale[o] += std::abs(m);
-    scale[n] += std::abs(m);
-  }
+  gather_faces(
+      mesh, rhs_, [&](std::size_t f, double& r) { r += rhof_[f] * U_[f]; }, [&](std::size_t f, double& r) { r -= rhof_[f] * U_[f]; });
+  auto add_abs = [&](std::size_t f, double& a) { a += std::abs(rhof_[f] * U_[f]); };
+  gather_faces(mesh, scale, add_abs, add_abs);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     const double m = bs.flow[f] == FaceFlow::Inflow ? bs.mflux[f] : brho_[f] * bU_[f];
@@ -134,11 +129,11 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     scale[P] += std::abs(m);
   }
   if (!q.time.steady)
-    for (std::size_t c = 0; c < N; ++c) {
+    parallel_for(N, [&](std::size_t c) {
       rhs_[c] -= (q.time.a0 * now.rho[c] * g.J[c] + q.time.a1 * q.old.rho[c] * g.J_old[c] + q.time.a2 * q.old2.rho[c] * g.J_old2[c]) /
                  q.time.dt;
       scale[c] += q.time.a0 * now.rho[c] * g.J[c] / q.time.dt;
-    }
+    });
   CorrectionResult result;
   double imbalance = 0, total = 0;
   for (std::size_t c = 0; c < N; ++c) imbalance += std::abs(rhs_[c]), total += scale[c];
@@ -148,21 +143,25 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // at low Mach numbers, hyperbolic at high ones.
   reset_matrix(mesh, L_);
   auto psi = [&](std::size_t c) { return s.gas.psi(now.T[c]); };
-  for (std::size_t f = 0; f < F; ++f) {
-    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+  parallel_for(F, [&](std::size_t f) {
     const double Dr = rhof_[f] * D_[f];
-    L_.diag[o] += Dr;
-    L_.diag[n] += Dr;
     L_.upper[f] -= Dr;
     L_.lower[f] -= Dr;
-    if (U_[f] >= 0) {
-      L_.diag[o] += psi(o) * U_[f];
-      L_.lower[f] -= psi(o) * U_[f];
-    } else {
-      L_.upper[f] += psi(n) * U_[f];
-      L_.diag[n] -= psi(n) * U_[f];
-    }
-  }
+    if (U_[f] >= 0)
+      L_.lower[f] -= psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
+    else
+      L_.upper[f] += psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
+  });
+  gather_faces(
+      mesh, L_.diag,
+      [&](std::size_t f, double& a) {
+        a += rhof_[f] * D_[f];
+        if (U_[f] < 0) a -= psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
+      },
+      [&](std::size_t f, double& a) {
+        a += rhof_[f] * D_[f];
+        if (U_[f] >= 0) a += psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
+      });
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     switch (bs.flow[f]) {
@@ -179,8 +178,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         break;
     }
   }
-  if (!q.time.steady)
-    for (std::size_t c = 0; c < N; ++c) L_.diag[c] += q.time.a0 * psi(c) * g.J[c] / q.time.dt;
+  if (!q.time.steady) parallel_for(N, [&](std::size_t c) { L_.diag[c] += q.time.a0 * psi(c) * g.J[c] / q.time.dt; });
   pc_.assign(N, 0.0);
   const auto r = solve_bicgstab_dilu(L_, pc_, rhs_, s.pressure_solver);
   if (!std::isfinite(r.final_residual))
@@ -188,13 +186,13 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   result.iterations = r.iterations;
   // Corrections: the mass fluxes exactly as in the p' equation (so continuity holds to the
   // solver's tolerance), the volume fluxes by their pressure part.
-  for (std::size_t f = 0; f < F; ++f) {
+  parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const double dp = pc_[n] - pc_[o];
     const double up = U_[f] >= 0 ? psi(o) * pc_[o] : psi(n) * pc_[n];
     now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp) + up * U_[f];
     now.vflux[f] = U_[f] + g.flux[f] - D_[f] * dp;  // absolute
-  }
+  });
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     switch (bs.flow[f]) {
@@ -234,15 +232,14 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // Velocities from the corrected pressure: u = HbyA - (V/a_P) grad p* - R grad(p - p*),
   // R = V/a_P, or SIMPLEC's V/(a_P - sum |a_nb|).
   for (int k = 0; k < 3; ++k)
-    for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] = hbya[static_cast<std::size_t>(k)][c] - rAU[c] * gp_[c](k);
+    parallel_for(N, [&](std::size_t c) { now.u[static_cast<std::size_t>(k)][c] = hbya[static_cast<std::size_t>(k)][c] - rAU[c] * gp_[c](k); });
   pb_.resize(B);
   for (std::size_t f = 0; f < B; ++f)
     pb_[f] = bs.flow[f] == FaceFlow::FixedPressure ? 0.0 : relax_pressure * pc_[static_cast<std::size_t>(mesh.boundary_owner[f])];
-  for (std::size_t c = 0; c < N; ++c) pc_[c] *= relax_pressure;
+  parallel_for(N, [&](std::size_t c) { pc_[c] *= relax_pressure; });
   gauss_gradient(mesh, pc_, pb_, gp_);
-  for (int k = 0; k < 3; ++k)
-    for (std::size_t c = 0; c < N; ++c) now.u[static_cast<std::size_t>(k)][c] -= rAt_[c] * gp_[c](k);
-  for (std::size_t c = 0; c < N; ++c) now.rho[c] = s.gas.density(now.p[c], now.T[c]);
+  for (int k = 0; k < 3; ++k) parallel_for(N, [&](std::size_t c) { now.u[static_cast<std::size_t>(k)][c] -= rAt_[c] * gp_[c](k); });
+  parallel_for(N, [&](std::size_t c) { now.rho[c] = s.gas.density(now.p[c], now.T[c]); });
   return result;
 }
 

@@ -66,6 +66,29 @@ inline void reset_matrix(const FvMesh& mesh, LduMatrix& A) {
   A.zero();
 }
 
+// A loop over n independent items (cells or faces), on the solver's threads when large.
+template <typename Body>
+void parallel_for(std::size_t n, Body body) {
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
+  for (std::size_t i = 0; i < n; ++i) body(i);
+}
+
+// The cell-parallel form of a loop over the interior faces that adds each face's terms to
+// its owner and its neighbour: every cell gathers its faces in ascending order
+// (CellFaces), the order the face loop visited them, so its sums are the face loop's bit
+// for bit on any number of threads. as_neighbour(f, s) and as_owner(f, s) add face f's
+// terms to the cell's running sum s.
+template <typename AsNeighbour, typename AsOwner>
+void gather_faces(const FvMesh& mesh, std::vector<double>& cell, AsNeighbour as_neighbour, AsOwner as_owner) {
+  const std::size_t N = mesh.cells();
+#pragma omp parallel for schedule(static) if (N >= kParallelCells)
+  for (std::size_t c = 0; c < N; ++c) {
+    double s = cell[c];
+    mesh.cell_faces.for_faces(c, [&](std::size_t f) { as_neighbour(f, s); }, [&](std::size_t f) { as_owner(f, s); });
+    cell[c] = s;
+  }
+}
+
 // Linear interpolation of a cell field to interior face f.
 inline double interpolate(const FvMesh& mesh, const std::vector<double>& q, std::size_t f) {
   return mesh.weight[f] * q[static_cast<std::size_t>(mesh.owner[f])] +

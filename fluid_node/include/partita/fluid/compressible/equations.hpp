@@ -56,7 +56,7 @@ class MomentumEquation {
   std::array<std::vector<double>, 3> source_, hbya_, deferred_;
   std::vector<double> rAU_, c1_, c2_, cr_, b_;
   std::array<std::vector<Eigen::Vector3d>, 3> grad_;
-  std::vector<Eigen::Vector3d> gp_;
+  std::vector<Eigen::Vector3d> gp_, stress_;  // stress_: the explicit part of the viscous stress per face
   std::vector<double> mu_face_;
 };
 
@@ -96,7 +96,7 @@ class EnergyEquation {
   std::size_t clipped_ = 0, clipped_cell_ = 0;
   double clipped_value_ = 0;
   LduMatrix A_;
-  std::vector<double> source_, gamma_, mu_, K_, Kb_;
+  std::vector<double> source_, gamma_, mu_, K_, Kb_, face_;  // face_: viscous work less conduction of K per face
   std::vector<Eigen::Vector3d> gH_, gK_;
   std::array<std::vector<Eigen::Vector3d>, 3> gu_;
 };
