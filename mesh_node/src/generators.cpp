@@ -150,6 +150,36 @@ Grid box_grid(const BoxSpec& s) {
   return g;
 }
 
+double nozzle_height(const NozzleSpec& s, double x) {
+  const auto& X = s.x;
+  if (x <= X.front()) return s.height.front();
+  if (x >= X.back()) return s.height.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(X.begin(), X.end(), x) - X.begin());
+  const double w = (x - X[k - 1]) / (X[k] - X[k - 1]);
+  return (1 - w) * s.height[k - 1] + w * s.height[k];
+}
+
+Grid nozzle_grid(const NozzleSpec& s) {
+  if (s.x.size() < 2 || s.x.size() != s.height.size())
+    throw std::runtime_error("nozzle grid: need at least two stations x, and one height per station");
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    if (k > 0 && !(s.x[k] > s.x[k - 1])) throw std::runtime_error("nozzle grid: the stations x must increase");
+    if (!(s.height[k] > 0)) throw std::runtime_error("nozzle grid: heights must be positive");
+  }
+  BoxSpec box;
+  box.origin = {s.x.front(), -0.5, 0.0};
+  box.lengths = {s.x.back() - s.x.front(), 1.0, s.depth};
+  box.points = s.points;
+  box.clustering = s.clustering;
+  box.blocks = s.blocks;
+  box.faces = s.faces;
+  Grid g = box_grid(box);
+  for (auto& b : g.blocks)
+    for (auto& p : b.points) p.y() *= nozzle_height(s, p.x());
+  check_generated(g, "nozzle");
+  return g;
+}
+
 Grid cylinder_o_grid(const CylinderSpec& s) {
   if (!(s.radius > 0 && s.outer_radius > s.radius && s.depth > 0))
     throw std::runtime_error("cylinder grid: need 0 < radius < outer_radius and depth > 0");
@@ -439,7 +469,7 @@ Grid grid_from_case(const CaseNode& n) {
       check_volumes(g);
       return g;
     }
-    const std::string kind = n.get_choice("generator", {"box", "cylinder", "wing", "airfoil"}, "box");
+    const std::string kind = n.get_choice("generator", {"box", "nozzle", "cylinder", "wing", "airfoil"}, "box");
     if (kind == "box") {
       n.reject_unknown_keys({"generator", "origin", "lengths", "points", "clustering", "skew", "blocks", "faces"});
       BoxSpec s;
@@ -451,6 +481,25 @@ Grid grid_from_case(const CaseNode& n) {
       s.skew_degrees = n.get_double("skew", 0.0);
       s.faces = read_faces(n);
       return box_grid(s);
+    }
+    if (kind == "nozzle") {
+      n.reject_unknown_keys({"generator", "x", "height", "depth", "points", "clustering", "blocks", "faces"});
+      NozzleSpec s;
+      s.x = n.get_double_list("x");
+      s.height = n.get_double_list("height");
+      if (s.x.size() < 2) n.fail("x", "needs at least two stations");
+      for (std::size_t k = 1; k < s.x.size(); ++k)
+        if (!(s.x[k] > s.x[k - 1])) n.fail("x", fmt::format("stations must increase (station {} is {:g}, the one before {:g})", k + 1, s.x[k], s.x[k - 1]));
+      if (s.height.size() != s.x.size()) n.fail("height", fmt::format("needs one value per station of x ({}), has {}", s.x.size(), s.height.size()));
+      for (std::size_t k = 0; k < s.height.size(); ++k)
+        if (!(s.height[k] > 0)) n.fail("height", fmt::format("must be positive (station {}: {:g})", k + 1, s.height[k]));
+      s.depth = n.get_double("depth", s.depth);
+      if (!(s.depth > 0)) n.fail("depth", "must be positive");
+      s.points = fixed_list<3>(n, "points", s.points);
+      s.clustering = fixed_list<3>(n, "clustering", s.clustering);
+      s.blocks = fixed_list<3>(n, "blocks", s.blocks);
+      s.faces = read_faces(n);
+      return nozzle_grid(s);
     }
     if (kind == "cylinder") {
       n.reject_unknown_keys({"generator", "radius", "outer_radius", "depth", "centre", "around", "radial", "span", "blocks",

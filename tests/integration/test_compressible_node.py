@@ -1,7 +1,7 @@
 """The fluid node with the compressible model (flow.model: compressible): the Sod shock
 tube of cases/sod.yaml run as a node, its final state (the VTK series) against the
 published exact Sod values (../shared/reference/cfd.md); a restart repeats the run bit for
-bit; the rigid AGARD wing case runs a few steps; bad free-stream and condition keys are
+bit; the nozzle case's shock where the normal-shock relations put it; the rigid AGARD wing case runs a few steps; bad free-stream and condition keys are
 named before anything runs."""
 import copy
 import os
@@ -71,6 +71,55 @@ class CompressibleNode(unittest.TestCase):
         again = h.read_csv(os.path.join(cont, "monitors.csv"))
         keep = [k for k in rows[0] if not k.endswith("_seconds")]
         self.assertEqual([[a[k] for k in keep] for a in again], [[a[k] for k in keep] for a in rows[71:]])
+
+    def test_nozzle_case_puts_the_normal_shock_where_the_exit_pressure_does(self):
+        # cases/nozzle_shock.yaml as a node: against the isentropic area-Mach relation
+        # (Anderson, Modern Compressible Flow, eq. 5.20) ahead of the throat and the
+        # normal-shock relations (eqs 3.57, 3.59, 3.63) for the shock the exit pressure
+        # p_e/p0 = 0.78686 puts at x = 3.0.
+        with open(os.path.join(h.ROOT, "cases", "nozzle_shock.yaml")) as f:
+            case = yaml.safe_load(f)
+        g, L = 1.4, 4.0
+        area = lambda x: 1 + (x / L - 0.5) ** 2
+        ratio = lambda M: (2 / (g + 1) * (1 + 0.5 * (g - 1) * M * M)) ** (0.5 * (g + 1) / (g - 1)) / M
+
+        def mach_of(r, supersonic):
+            lo, hi = (1.0, 10.0) if supersonic else (1e-6, 1.0)
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if (ratio(mid) > r) == supersonic:
+                    hi = mid
+                else:
+                    lo = mid
+            return 0.5 * (lo + hi)
+        total = lambda M: (1 + 0.5 * (g - 1) * M * M) ** (g / (g - 1))
+        M1 = mach_of(area(3.0), True)
+        p1 = 1 / total(M1)
+        p2 = p1 * (1 + 2 * g / (g + 1) * (M1 * M1 - 1))
+        loss = p2 / p1 * total(((1 + 0.5 * (g - 1) * M1 * M1) / (g * M1 * M1 - 0.5 * (g - 1))) ** 0.5) / total(M1)
+        Me = mach_of(area(L) * loss, False)
+        self.assertAlmostEqual(loss / total(Me), case["nodes"]["fluid"]["patches"]["outlet"]["pressure"] / 1e5, places=5)
+        tmp = h.workdir("gas-nozzle")
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        rows = h.read_csv(os.path.join(out, "monitors.csv"))
+        self.assertEqual(h.column(rows, "fluid.outer_iterations")[-1], 1)  # steady: the last steps converge at once
+        cells = read_vts_cells(os.path.join(out, "fluid", "step-001500", "block-1.vts"))
+        x = (np.arange(100) + 0.5) * L / 100
+        M, p = cells["mach"], cells["pressure"] / 1e5
+        # Ahead of the throat, past the inlet's first two cells (which carry the inlet
+        # condition's extrapolation: 0.4 % and 0.6 % off, measured).
+        subsonic = x < 1.8
+        error = np.abs(M[subsonic] / np.array([mach_of(area(v), False) for v in x[subsonic]]) - 1)
+        self.assertLess(np.max(error[2:]), 0.005)  # measured 3.1e-3 in the third cell, 1e-4 from the fifth on
+        self.assertLess(np.max(error[:2]), 0.01)
+        shock = crossing(x, p, 0.5 * (p1 + p2), 2.2, L)
+        self.assertLess(abs(shock - 3.0), 0.02 * L)
+        self.assertAlmostEqual(M[-1], mach_of(area(x[-1]) * loss, False), delta=0.01 * Me)
+        print(f"nozzle case: shock at x = {shock:.4f} (exact 3.0), exit-cell Mach {M[-1]:.4f}, "
+              f"Mach error ahead of the throat at most {np.max(error[2:]):.2e} (inlet cells {np.max(error[:2]):.2e})")
 
     def test_the_rigid_agard_wing_case_runs(self):
         with open(os.path.join(h.ROOT, "cases", "agard445", "rigid_m096.yaml")) as f:

@@ -33,6 +33,21 @@ struct BoxSpec {
 };
 Grid box_grid(const BoxSpec& spec);
 
+// A straight channel of varying height (a quasi-1-D nozzle): the box from x.front() to
+// x.back() along x, centred on y = 0, `depth` deep in z, each point's y scaled by the
+// height at its x, interpolated linearly between the stations. Its area is height x depth.
+struct NozzleSpec {
+  std::vector<double> x, height;  // stations along the axis (increasing) and the height there
+  double depth = 0.1;
+  std::array<int, 3> points{101, 2, 2};
+  std::array<double, 3> clustering{0, 0, 0};
+  std::array<int, 3> blocks{1, 1, 1};
+  std::array<FaceCondition, kFaces> faces{};
+};
+Grid nozzle_grid(const NozzleSpec& spec);
+// The height of a nozzle at x (linear between the stations; the end values outside).
+double nozzle_height(const NozzleSpec& spec, double x);
+
 // Circular-cylinder O-grid, one layer of cells thick in z (2-D cases) or more: i around
 // (clockwise, so that i, j, k is right-handed), j radially out with geometric growth
 // from `first_spacing`, k along z; split into `blocks` sectors. Wall patch "cylinder".
