@@ -45,7 +45,7 @@ target_link_libraries(partita_fluid_verification PRIVATE partita_fluid GTest::gt
 target_compile_definitions(partita_fluid_verification PRIVATE PARTITA_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
 target_compile_options(partita_fluid_verification PRIVATE ${PARTITA_WARNINGS})
 gtest_discover_tests(partita_fluid_verification PROPERTIES LABELS verification TIMEOUT 900)
-add_executable(partita_fluid_unit fluid/test_fluid_unit.cpp fluid/test_foam_mesh.cpp)
+add_executable(partita_fluid_unit fluid/test_fluid_unit.cpp fluid/test_foam_mesh.cpp fluid/test_flow_models.cpp)
 target_link_libraries(partita_fluid_unit PRIVATE partita_fluid GTest::gtest_main)
 target_compile_options(partita_fluid_unit PRIVATE ${PARTITA_WARNINGS})
 gtest_discover_tests(partita_fluid_unit PROPERTIES LABELS unit)

@@ -35,6 +35,24 @@ Gcl read_gcl(const CaseNode& f, const std::string& fallback) {
                                           : Gcl::NewGridVolume;
 }
 
+// flow.time_scheme (euler | bdf2) and flow.gcl: given one, the other defaults to its order
+// (gcl to the implicit scheme of the time scheme's order; the time scheme to the GCL
+// scheme's, as a gcl alone chose BDF2 before there was a time_scheme key); given both,
+// they must be of one order (BDF2 reaches back two levels, and the GCL's volumes must
+// follow the same formula). Returns true for BDF2.
+bool read_time_scheme(const CaseNode& f, Gcl& gcl) {
+  const bool given = f.has("time_scheme");
+  const bool bdf2 = f.get_choice("time_scheme", {"euler", "bdf2"}, "euler") == "bdf2";
+  gcl = read_gcl(f, bdf2 ? "second-order-implicit" : "first-order-implicit");
+  const bool second = gcl == Gcl::SecondOrderImplicit || gcl == Gcl::SecondOrderAveraged;
+  if (!given) return second;
+  if (f.has("gcl") && gcl != Gcl::NewGridVolume && second != bdf2)
+    f.fail("gcl", fmt::format("is a {}-order scheme, but time_scheme is {}: give a {}-order one (or leave gcl out)",
+                              second ? "second" : "first", bdf2 ? "bdf2" : "euler", bdf2 ? "second" : "first"));
+  if (bdf2 && gcl == Gcl::NewGridVolume) f.fail("gcl", "none gives first-order volumes: time_scheme bdf2 needs a second-order scheme");
+  return bdf2;
+}
+
 double relax(const CaseNode& f, const std::string& key, double fallback) {
   const double r = f.get_double(key, fallback);
   if (!(r > 0 && r <= 1)) f.fail(key, "must be in (0, 1]");
@@ -60,7 +78,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   FlowSettings s;
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"model", "density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
-                         "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "gcl",
+                         "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "time_scheme", "gcl",
                          "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method", "threads"});
   s.density = f.get_double("density", s.density);
   s.viscosity = f.get_double("viscosity", s.viscosity);
@@ -81,7 +99,7 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   s.interpolation = f.get_choice("interpolation", {"time-step-independent", "rhie-chow"}, "time-step-independent") == "rhie-chow"
                         ? Interpolation::RhieChow
                         : Interpolation::TimeStepIndependent;
-  s.gcl = read_gcl(f, "first-order-implicit");
+  read_time_scheme(f, s.gcl);  // the incompressible solver's BDF2 follows its GCL's order
   s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", 0));
   s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
   s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
@@ -224,8 +242,7 @@ GasSettings read_gas_settings(const CaseNode& section) {
   s.interpolation = f.get_choice("interpolation", {"time-step-independent", "rhie-chow"}, "time-step-independent") == "rhie-chow"
                         ? Interpolation::RhieChow
                         : Interpolation::TimeStepIndependent;
-  s.time_scheme = f.get_choice("time_scheme", {"euler", "bdf2"}, "euler") == "bdf2" ? TimeScheme::Bdf2 : TimeScheme::BackwardEuler;
-  s.gcl = read_gcl(f, s.time_scheme == TimeScheme::Bdf2 ? "second-order-implicit" : "first-order-implicit");
+  s.time_scheme = read_time_scheme(f, s.gcl) ? TimeScheme::Bdf2 : TimeScheme::BackwardEuler;
   s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
   s.energy_solver = solver_control(f, "energy_solver", s.energy_solver);
   s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
