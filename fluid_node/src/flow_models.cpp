@@ -115,6 +115,10 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   return s;
 }
 
+// Non-orthogonality [degrees] from which a run without non-orthogonal correctors is told
+// about them when it diverges.
+constexpr double kSkewedGrid = 30.0;
+
 class IncompressibleModel final : public FlowModel {
  public:
   IncompressibleModel(const CaseNode& n, const mesh::Grid& grid, FreeStream& fs) {
@@ -193,6 +197,18 @@ class IncompressibleModel final : public FlowModel {
     return {std::move(u), std::move(p)};
   }
   double reference_density() const override { return density_; }
+  std::string divergence_hint() const override {
+    // Without non-orthogonal correctors the pressure correction leaves out the skew part of
+    // its face fluxes; on grids this skewed PISO then diverges whatever the time step
+    // (issue 19: a 47-degree grid, halving dt did not help, one corrector did).
+    std::size_t f = 0;
+    const double angle = flow_->mesh().worst_non_orthogonality(&f);
+    if (flow_->settings().non_orthogonal_correctors > 0 || angle < kSkewedGrid) return "";
+    return fmt::format("; the grid's worst non-orthogonality is {:.0f} degrees (the face of {}) and flow.non_orthogonal_correctors "
+                       "is 0: the pressure correction then leaves out the non-orthogonal part of the face fluxes, which a smaller "
+                       "time step does not cure — try flow.non_orthogonal_correctors: 1 (docs/fluid.md)",
+                       angle, flow_->mesh().describe_cell(static_cast<std::size_t>(flow_->mesh().owner[f])));
+  }
   std::vector<std::uint8_t> save_state() const override { return flow_->save_state(); }
   void restore_state(const std::vector<std::uint8_t>& state) override { flow_->restore_state(state); }
 

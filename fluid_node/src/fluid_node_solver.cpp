@@ -87,8 +87,11 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
       wall_series_ = std::make_unique<mesh::PvdSeries>(output_dir_ + "/wall.pvd");
     }
   }
-  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}", instance, flow_->mesh().cells(), flow_->mesh().faces(),
-               walls_.size(), flow_->describe());
+  std::size_t skewed = 0;
+  const double skew = flow_->mesh().worst_non_orthogonality(&skewed);
+  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}; worst non-orthogonality {:.1f} degrees (the face of {})",
+               instance, flow_->mesh().cells(), flow_->mesh().faces(), walls_.size(), flow_->describe(), skew,
+               flow_->mesh().describe_cell(static_cast<std::size_t>(flow_->mesh().owner[skewed])));
 }
 
 std::vector<Stage> FluidNodeSolver::stages() const {
@@ -156,6 +159,16 @@ std::vector<double> FluidNodeSolver::point_pressure(const Patch& p) const {
   return sum;
 }
 
+ModelStep FluidNodeSolver::step_flow(double dt, const mesh::Grid* grid) {
+  try {
+    return flow_->step(dt, grid);
+  } catch (const std::runtime_error& e) {  // a diverged step: what else the model suggests
+    const std::string hint = flow_->divergence_hint();
+    if (hint.empty()) throw;
+    throw std::runtime_error(e.what() + hint);
+  }
+}
+
 void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const FieldSet& inputs, FieldSet& outputs,
                               Monitors& monitors) {
   const auto start = std::chrono::steady_clock::now();
@@ -182,15 +195,16 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
         auto& pts = moved.blocks[b].points;
         for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
       }
-      st = flow_->step(step.dt, &moved);
+      st = step_flow(step.dt, &moved);
     } else {
-      st = flow_->step(step.dt, nullptr);
+      st = step_flow(step.dt, nullptr);
     }
     if (courant_stop_ > 0 && !(st.courant <= courant_stop_))
       throw std::runtime_error(fmt::format(
           "fluid: Courant number {:.3g} at step {} in {} exceeds courant_stop {}: the flow is diverging (PISO needs "
-          "CFL = O(1)); reduce time.dt (below {:.3g} for Courant 1 at this flow)",
-          st.courant, step.step, flow_->mesh().describe_cell(st.courant_cell), courant_stop_, step.dt / st.courant));
+          "CFL = O(1)); reduce time.dt (below {:.3g} for Courant 1 at this flow){}",
+          st.courant, step.step, flow_->mesh().describe_cell(st.courant_cell), courant_stop_, step.dt / st.courant,
+          flow_->divergence_hint()));
     if (courant_limit_ > 0 && st.courant > courant_limit_ && !warned_courant_) {
       spdlog::warn("fluid: Courant number {:.2f} at step {} exceeds {} — PISO is not reliable past CFL = O(1) (seed "
                    "§3; METHOD.md §9): reduce time.dt",

@@ -210,6 +210,19 @@ std::string FvMesh::describe_cell(std::size_t c) const {
                      local / static_cast<std::size_t>(d[0] * d[1]) + 1);
 }
 
+double FvMesh::worst_non_orthogonality(std::size_t* face) const {
+  double worst = 0;
+  for (std::size_t f = 0; f < owner.size(); ++f) {
+    const double c = std::clamp(area[f].dot(delta[f]) / (area[f].norm() * delta[f].norm()), -1.0, 1.0);
+    const double angle = std::acos(c) * 180.0 / M_PI;
+    if (angle > worst) {
+      worst = angle;
+      if (face) *face = f;
+    }
+  }
+  return worst;
+}
+
 void FvMesh::update_geometry(const mesh::Grid& g) {
   std::size_t at = 0;
   for (const auto& b : g.blocks) {

@@ -133,6 +133,19 @@ class FluidNode(unittest.TestCase):
         self.assertRegex(text, r"Courant number [0-9.]+ at step 1 in block 1 cell \(\d+, \d+, 1\) exceeds courant_stop 10")
         rows = h.read_csv(os.path.join(out, "monitors.csv"))
         self.assertEqual(len(rows), 1)  # the initial state only: nothing published from the failed step
+        self.assertNotIn("non_orthogonal_correctors", text)  # an orthogonal grid: the time step it is
+        # The same on the cavity skewed 45 degrees: the message also points at the
+        # non-orthogonal correctors (issue 19: PISO diverged on a 47-degree grid whatever
+        # the time step), and the log gives the grid's worst non-orthogonality.
+        case["nodes"]["fluid"]["grid"]["skew"] = 45.0
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertNotEqual(r.returncode, 0)
+        text = r.stdout + r.stderr
+        self.assertRegex(text, r"exceeds courant_stop 10.*worst non-orthogonality is 45 degrees .*"
+                               r"try flow.non_orthogonal_correctors: 1")
+        with open(os.path.join(out, "logs", "fluid.log")) as f:
+            self.assertRegex(f.read(), r"worst non-orthogonality 45\.0 degrees \(the face of block 1 cell")
 
     def test_force_groups_split_the_walls(self):
         # The lid-driven cavity with the coefficients on the lid alone (reference.patches)

@@ -48,6 +48,9 @@ class FlowModel {
   virtual double reference_density() const = 0;  // of the coefficients' dynamic pressure
   // Defaults of courant_limit (warn) and courant_stop (fail), 0 for none.
   virtual std::pair<double, double> courant_defaults() const = 0;
+  // What a diverging run should try besides a smaller time step ("" if nothing): the
+  // settings this model knows make it fragile on this grid.
+  virtual std::string divergence_hint() const { return ""; }
   virtual std::vector<std::uint8_t> save_state() const = 0;
   virtual void restore_state(const std::vector<std::uint8_t>& state) = 0;
 };

@@ -83,6 +83,7 @@ class FlowSolver {
   StepStats solve_steady(int max_iterations, double tolerance);
 
   const FvMesh& mesh() const { return mesh_; }
+  const FlowSettings& settings() const { return settings_; }
   Eigen::Vector3d velocity(std::size_t cell) const { return {u_[0][cell], u_[1][cell], u_[2][cell]}; }
   double pressure(std::size_t cell) const { return p_[cell]; }
   const std::vector<double>& pressure() const { return p_; }

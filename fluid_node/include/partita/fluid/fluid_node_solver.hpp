@@ -37,6 +37,7 @@ class FluidNodeSolver final : public CoupledSolver {
   StableTimeStep stable_time_step() const;
 
  private:
+  ModelStep step_flow(double dt, const mesh::Grid* grid);  // the model's step, its divergence hint added to errors
   // Point values of a wall patch from its face values (mean of the faces around a point).
   std::vector<double> point_pressure(const Patch& patch) const;
 

@@ -36,6 +36,9 @@ class FvMesh {
   std::size_t boundary_faces() const { return boundary_owner.size(); }
   std::size_t cell(int block, int i, int j, int k) const;
   std::string describe_cell(std::size_t c) const;  // "block 2 cell (3, 4, 1)", 1-based
+  // The largest angle between an interior face's area vector and the line joining its
+  // cells' centres [degrees] (OpenFOAM's non-orthogonality), and the face.
+  double worst_non_orthogonality(std::size_t* face = nullptr) const;
 
   // Interior faces.
   std::vector<int> owner, neighbour;
