@@ -181,7 +181,18 @@ class Coordinator {
     cmd.argument(argument);
     command_writer_.write(cmd);
     std::map<std::string, contract::StepReport> reports;
-    const auto deadline = Clock::now() + std::chrono::duration<double>(config_.step_timeout);
+    // Step 0 holds the starting solutions (a fluid node's steady start can take minutes).
+    const bool start = action == contract::ADVANCE && step == 0;
+    const double limit = start ? config_.start_timeout : config_.step_timeout;
+    const auto sent = Clock::now();
+    const auto deadline = sent + std::chrono::duration<double>(limit);
+    auto note = sent + std::chrono::seconds(30);
+    auto late = [&] {
+      std::vector<std::string> out;
+      for (const auto& e : expected_)
+        if (!reports.count(e)) out.push_back(describe(e));
+      return out;
+    };
     while (reports.size() < expected_.size()) {
       poll_common();
       for (auto& r : report_reader_.take_all()) {
@@ -193,13 +204,19 @@ class Coordinator {
         if (rep.sequence_number() == sequence_) reports[rep.instance()] = rep;
       }
       if (reports.size() == expected_.size()) break;
-      if (Clock::now() > deadline) {
-        std::vector<std::string> late;
-        for (const auto& e : expected_)
-          if (!reports.count(e)) late.push_back(describe(e));
-        throw RunFailure(fmt::format("{} did not report step {} iteration {} within the {} s deadline "
-                                     "(run.step_timeout)",
-                                     fmt::join(late, ", "), step, it, config_.step_timeout));
+      const auto now = Clock::now();
+      if (now > deadline)
+        throw RunFailure(fmt::format("{} did not report step {} iteration {} within the {} s deadline ({}){}", fmt::join(late(), ", "),
+                                     step, it, limit, start ? "run.start_timeout" : "run.step_timeout",
+                                     start ? "; step 0 holds each node's starting solution (a fluid node's initial.steady_iterations "
+                                             "or pseudo_steps): raise run.start_timeout if it needs longer"
+                                           : ""));
+      if (now > note) {  // a long wait is shown, not silent: the nodes' logs show their progress
+        note += std::chrono::seconds(30);
+        spdlog::info("coordinator: waiting {:.0f} s for {} at step {} iteration {} (deadline in {:.0f} s{})",
+                     std::chrono::duration<double>(now - sent).count(), fmt::join(late(), ", "), step, it,
+                     std::chrono::duration<double>(deadline - now).count(),
+                     start ? "; step 0 holds the starting solutions, whose progress the nodes' logs show" : "");
       }
       session_.wait(std::chrono::milliseconds(200));
     }

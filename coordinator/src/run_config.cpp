@@ -23,11 +23,19 @@ RunConfig read_run_config(const std::string& case_file) {
   c.t0 = time.get_double("t0", 0.0);
 
   const CaseNode run = root.optional_child("run");
-  run.reject_unknown_keys({"discovery_timeout", "step_timeout", "progress", "checkpoint_every"});
-  c.discovery_timeout = run.get_double("discovery_timeout", c.discovery_timeout);
-  c.step_timeout = run.get_double("step_timeout", c.step_timeout);
-  if (c.discovery_timeout <= 0.0) run.fail("discovery_timeout", "must be positive");
-  if (c.step_timeout <= 0.0) run.fail("step_timeout", "must be positive");
+  run.reject_unknown_keys({"discovery_timeout", "step_timeout", "start_timeout", "progress", "checkpoint_every"});
+  // Seconds, positive and at most a million (about 11 days): a clock's arithmetic with
+  // larger values overflows.
+  auto seconds = [&](const char* key, double fallback) {
+    const double v = run.get_double(key, fallback);
+    if (!(v > 0.0 && v <= 1e6)) run.fail(key, "must be positive and at most 1e6 seconds");
+    return v;
+  };
+  c.discovery_timeout = seconds("discovery_timeout", c.discovery_timeout);
+  c.step_timeout = seconds("step_timeout", c.step_timeout);
+  // Step 0 holds the starting solutions (a fluid node's steady start): its own deadline,
+  // never shorter than the other steps'.
+  c.start_timeout = seconds("start_timeout", std::max(c.start_timeout, c.step_timeout));
   if (run.has("progress")) c.progress_monitors = run.get_string_list("progress");
   c.checkpoint_every = run.get_int("checkpoint_every", 0);
   if (c.checkpoint_every < 0) run.fail("checkpoint_every", "must not be negative");

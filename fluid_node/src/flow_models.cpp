@@ -1,6 +1,7 @@
 // The fluid node's two flow models (flow_model.hpp) and their case-file keys
 // (docs/case-file.md): the incompressible FlowSolver and the compressible GasSolver.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -52,6 +53,26 @@ bool read_time_scheme(const CaseNode& f, Gcl& gcl) {
   if (bdf2 && gcl == Gcl::NewGridVolume) f.fail("gcl", "none gives first-order volumes: time_scheme bdf2 needs a second-order scheme");
   return bdf2;
 }
+
+// The steady start runs inside step 0, minutes on large grids: a line in the node's log
+// every 5 s, with the iteration, the residuals and the time to the iteration limit at
+// this rate.
+class ProgressLog {
+ public:
+  explicit ProgressLog(int total) : total_(total) {}
+  void note(int done, const std::string& residuals) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(5)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    spdlog::info("fluid: steady start: {} of at most {} ({}), {:.0f} s so far, at most {:.0f} s to go", done, total_, residuals, elapsed,
+                 elapsed / done * (total_ - done));
+  }
+
+ private:
+  int total_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
 
 double relax(const CaseNode& f, const std::string& key, double fallback) {
   const double r = f.get_double(key, fallback);
@@ -173,7 +194,10 @@ class IncompressibleModel final : public FlowModel {
     // The steady flow around the undeformed body (SIMPLE, no time derivative) instead of
     // an impulsive start: only the aeroelastic transient remains to be computed.
     const auto t0 = std::chrono::steady_clock::now();
-    const StepStats s = flow_->solve_steady(steady_iterations_, steady_tolerance_);
+    ProgressLog log(steady_iterations_);
+    const StepStats s = flow_->solve_steady(steady_iterations_, steady_tolerance_, [&](const StepStats& it) {
+      log.note(it.iterations, fmt::format("residuals momentum {:.3g} pressure {:.3g}", it.momentum_residual, it.pressure_residual));
+    });
     report = fmt::format("{} SIMPLE iterations, residuals momentum {:.3g} pressure {:.3g}{} in {:.1f} s", s.iterations,
                          s.momentum_residual, s.pressure_residual, s.converged ? "" : " (not converged)",
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -387,7 +411,12 @@ class CompressibleModel final : public FlowModel {
     const int outer = run.outer_iterations;
     const double tolerance = run.outer_tolerance;
     flow_->set_outer_iterations(std::min(pseudo_outer_, outer), tolerance);
-    for (int k = 0; k < pseudo_steps_; ++k) st = flow_->step(dt);
+    ProgressLog log(pseudo_steps_);
+    for (int k = 0; k < pseudo_steps_; ++k) {
+      st = flow_->step(dt);
+      log.note(k + 1, fmt::format("residuals momentum {:.3g} continuity {:.3g} energy {:.3g}", st.momentum_residual, st.continuity,
+                                  st.energy_residual));
+    }
     flow_->set_outer_iterations(outer, tolerance);
     report = fmt::format("{} pseudo-steps of {:.3g} s (acoustic Courant {}), last residuals momentum {:.3g} continuity {:.3g} energy "
                          "{:.3g} in {:.1f} s",

@@ -650,7 +650,7 @@ StepStats FlowSolver::step(double dt, const mesh::Grid* new_grid) {
   return s;
 }
 
-StepStats FlowSolver::solve_steady(int max_iterations, double tolerance) {
+StepStats FlowSolver::solve_steady(int max_iterations, double tolerance, const std::function<void(const StepStats&)>& each) {
   omp_set_num_threads(settings_.threads);
   steady_ = true;
   StepStats s;
@@ -660,6 +660,7 @@ StepStats FlowSolver::solve_steady(int max_iterations, double tolerance) {
     assemble_momentum(1.0, true);
     s.momentum_residual = solve_momentum();
     s.pressure_residual = correct_pressure(1.0, true, s.pressure_iterations);
+    if (each) each(s);
     if (std::max(s.momentum_residual, s.pressure_residual) < tolerance) {
       s.converged = true;
       break;

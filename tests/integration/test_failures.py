@@ -68,6 +68,19 @@ class NodeFailures(unittest.TestCase):
         rows = finite_history(self, out)
         self.assertEqual(int(rows[-1]["step"]), 29)
 
+    def test_a_node_stuck_in_step_0_is_caught_by_the_start_deadline(self):
+        # Step 0 holds the starting solutions: its own deadline, run.start_timeout, named.
+        tmp = h.workdir("hang-start")
+        case = h.oscillator_case(run={"step_timeout": 1, "start_timeout": 2},
+                                 nodes={"structure": {**h.OSCILLATORS["nodes"]["structure"],
+                                                      "fault": "hang", "fault_step": 0}})
+        out = os.path.join(tmp, "out")
+        with h.Netns() as ns:
+            result = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertNotEqual(result.returncode, 0)
+        self.assertRegex(h.log(out, "coordinator"), r"node 'structure' .*did not report step 0 iteration 0 within the 2 s "
+                                                    r"deadline \(run.start_timeout\); step 0 holds each node's starting solution")
+
     def test_node_error_is_reported_with_its_reason(self):
         tmp = h.workdir("error")
         case = h.oscillator_case(nodes={"fluid": {**h.OSCILLATORS["nodes"]["fluid"],

@@ -5,6 +5,7 @@ wing grid, loads through the interface node to the beam and displacements back
 import copy
 import json
 import os
+import re
 import subprocess
 import unittest
 
@@ -146,6 +147,27 @@ class FluidNode(unittest.TestCase):
                                r"try flow.non_orthogonal_correctors: 1")
         with open(os.path.join(out, "logs", "fluid.log")) as f:
             self.assertRegex(f.read(), r"worst non-orthogonality 45\.0 degrees \(the face of block 1 cell")
+
+    def test_a_long_steady_start_outlasts_the_step_timeout_and_shows_progress(self):
+        # initial.steady_iterations runs inside step 0, longer than run.step_timeout (1 s):
+        # step 0 has its own deadline (run.start_timeout, an hour by default), and the node's
+        # log shows the iterations every 5 s.
+        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+            case = yaml.safe_load(f)
+        case["time"] = {"dt": 0.01, "steps": 2}
+        case["run"] = {"step_timeout": 1}
+        case["nodes"]["fluid"]["initial"] = {"steady_iterations": 15000, "steady_tolerance": 1e-15}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        tmp = h.workdir("fluid-steady-start")
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        log = h.log(out, "fluid")
+        took = float(re.search(r"initial steady flow: 15000 SIMPLE iterations.* in ([0-9.]+) s", log).group(1))
+        self.assertGreater(took, 1.0)
+        if took >= 5.5:  # a progress line every 5 s
+            self.assertRegex(log, r"steady start: \d+ of at most 15000 \(residuals momentum")
 
     def test_force_groups_split_the_walls(self):
         # The lid-driven cavity with the coefficients on the lid alone (reference.patches)

@@ -39,6 +39,7 @@ struct RunConfig {
   std::vector<std::string> progress_monitors;  // "instance.name" shown in the progress line
   double discovery_timeout = 60.0;         // seconds
   double step_timeout = 120.0;             // seconds per command
+  double start_timeout = 3600.0;           // for step 0, which holds the nodes' starting solutions
   long checkpoint_every = 0;               // write restart files every this many steps (0: never)
 };
 

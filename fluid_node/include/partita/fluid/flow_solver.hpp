@@ -80,7 +80,8 @@ class FlowSolver {
   // One time step of size dt. With new_grid the grid moves to it during the step.
   StepStats step(double dt, const mesh::Grid* new_grid = nullptr);
   // Steady SIMPLE (no time derivative) until the residuals fall below tolerance.
-  StepStats solve_steady(int max_iterations, double tolerance);
+  // `each`, if given, sees every iteration's residuals (progress reports).
+  StepStats solve_steady(int max_iterations, double tolerance, const std::function<void(const StepStats&)>& each = {});
 
   const FvMesh& mesh() const { return mesh_; }
   const FlowSettings& settings() const { return settings_; }
