@@ -315,17 +315,31 @@ class Coordinator {
     round(contract::CHECKPOINT, step, last_iteration, time, dir);
     std::filesystem::create_directories(dir);  // nodes on other machines write elsewhere
     std::ofstream state(dir + "/coordinator.state");
-    state << fmt::format("partita-coordinator-state-1\nstep {}\n", step);
+    // The time step and start time too: a restart must keep them (BDF2 and the GCL reach
+    // back to the steps before, and the time would jump).
+    state << fmt::format("partita-coordinator-state-2\nstep {}\ndt {:.17g}\nt0 {:.17g}\n", step, config_.dt, config_.t0);
     if (!state.flush()) throw RunFailure(fmt::format("cannot write {}/coordinator.state", dir));
     spdlog::info("coordinator: restart files of step {} in {}", step, dir);
   }
 
   long restore(const std::string& dir) {
     std::ifstream in(dir + "/coordinator.state");
-    std::string magic, key;
+    std::string magic, key, dt_key, t0_key;
     long step = -1;
-    if (!(in >> magic >> key >> step) || magic != "partita-coordinator-state-1" || key != "step" || step < 0)
+    double dt = 0, t0 = 0;
+    const bool read = static_cast<bool>(in >> magic >> key >> step);
+    const bool v2 = magic == "partita-coordinator-state-2";
+    if (!read || (!v2 && magic != "partita-coordinator-state-1") || key != "step" || step < 0 ||
+        (v2 && !(in >> dt_key >> dt >> t0_key >> t0 && dt_key == "dt" && t0_key == "t0")))
       throw RunFailure(fmt::format("{}/coordinator.state is missing or not a Partita restart file", dir));
+    if (v2 && dt != config_.dt)
+      throw RunFailure(fmt::format("restart from {}: its steps were of {:.17g} s, the case's time.dt is {:.17g} s; a restart keeps the "
+                                   "time step (BDF2 and the GCL reach back to the steps before): give time.dt {:.17g}, or start afresh",
+                                   dir, dt, config_.dt, dt));
+    if (v2 && t0 != config_.t0)
+      throw RunFailure(fmt::format("restart from {}: its run started at t0 = {:.17g} s, the case's time.t0 is {:.17g} s (the time would "
+                                   "jump): give time.t0 {:.17g}",
+                                   dir, t0, config_.t0, t0));
     if (step >= config_.steps)
       throw RunFailure(fmt::format("restart step {} is not before the case's last step {}", step, config_.steps));
     step_ = static_cast<std::uint32_t>(step);
@@ -369,8 +383,9 @@ class Coordinator {
       const double wall = seconds_since(step_start);
       record_step(step_, time, count, reports, wall);
       progress(step_, time, count, wall);
-      if (config_.checkpoint_every > 0 && n > 0 && n % config_.checkpoint_every == 0 && n < config_.steps)
-        checkpoint(step_, iteration_, time);
+      // Every K-th step, the last one too: a run continues in legs (a case with more steps,
+      // restarted from the last step of the one before).
+      if (config_.checkpoint_every > 0 && n > 0 && n % config_.checkpoint_every == 0) checkpoint(step_, iteration_, time);
     }
   }
 

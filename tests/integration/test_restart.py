@@ -28,6 +28,39 @@ class Restart(unittest.TestCase):
         self.assertEqual(cont_rows[1].split(",")[0], "41")     # continues after step 40
         self.assertEqual(cont_rows[1:], full_rows[42:])        # rows of steps 41..100, bit for bit
 
+    def test_runs_continue_in_legs_and_a_restart_keeps_the_time_step(self):
+        # The last step is checkpointed too, so a case of 30 steps continues to 50 from the
+        # folder of step 30; a restart with another time step, or into the run's own folder,
+        # is refused naming what differs.
+        tmp = h.workdir("restart-legs")
+        leg1 = h.oscillator_case(time={"dt": 0.01, "steps": 30}, run={"checkpoint_every": 10})
+        whole = h.oscillator_case(time={"dt": 0.01, "steps": 50}, run={"checkpoint_every": 10})
+        first, second, ref = (os.path.join(tmp, n) for n in ("first", "second", "whole"))
+        with h.Netns() as ns:
+            self.assertEqual(h.run(h.write_case(tmp, leg1, "leg1.yaml"), first, ns=ns).returncode, 0)
+            folder = os.path.join(first, "restart", "step-000030")
+            self.assertTrue(os.path.isfile(os.path.join(folder, "coordinator.state")))
+            case2 = h.write_case(tmp, whole, "whole.yaml")
+            r = h.run(case2, second, "--restart", folder, ns=ns)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertEqual(h.run(case2, ref, ns=ns).returncode, 0)
+            other = h.oscillator_case(time={"dt": 0.02, "steps": 50})
+            bad = os.path.join(tmp, "bad-dt")
+            r = h.run(h.write_case(tmp, other, "other.yaml"), bad, "--restart", folder, ns=ns)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("its steps were of 0.01 s, the case's time.dt is 0.02 s", h.log(bad, "coordinator"))
+            r = h.run(case2, first, "--restart", folder, ns=ns)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("would overwrite that run's histories", r.stdout + r.stderr)
+        with open(os.path.join(ref, "monitors.csv")) as f:
+            whole_rows = f.read().splitlines()
+        with open(os.path.join(second, "monitors.csv")) as f:
+            second_rows = f.read().splitlines()
+        self.assertEqual(second_rows[1].split(",")[0], "31")
+        self.assertEqual(second_rows[1:], whole_rows[32:])  # steps 31..50 as in one run of 50, bit for bit
+        with open(os.path.join(first, "monitors.csv")) as f:
+            self.assertEqual(len(f.read().splitlines()), 32)  # the first leg's history kept: header, steps 0..30
+
     def test_restart_folder_of_another_node_is_rejected(self):
         tmp = h.workdir("restart-bad")
         case = h.write_case(tmp, h.oscillator_case(time={"dt": 0.01, "steps": 30}, run={"checkpoint_every": 10}))
