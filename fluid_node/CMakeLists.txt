@@ -1,9 +1,10 @@
 add_library(partita_fluid STATIC src/fv_mesh.cpp src/foam_mesh.cpp src/ldu.cpp src/multigrid.cpp src/discretization.cpp src/grid_motion.cpp src/flow_solver.cpp
-  src/flow_models.cpp src/fluid_node_solver.cpp src/compressible/gas_boundary.cpp src/compressible/momentum_equation.cpp
+  src/flow_models.cpp src/patch_profile.cpp src/fluid_node_solver.cpp src/compressible/gas_boundary.cpp src/compressible/momentum_equation.cpp
   src/compressible/pressure_correction.cpp src/compressible/energy_equation.cpp src/compressible/gas_solver.cpp)
 target_include_directories(partita_fluid PUBLIC include)
 find_package(OpenMP REQUIRED)
-target_link_libraries(partita_fluid PUBLIC partita_mesh OpenMP::OpenMP_CXX)
+find_package(muparser REQUIRED)
+target_link_libraries(partita_fluid PUBLIC partita_mesh OpenMP::OpenMP_CXX PRIVATE muparser::muparser)
 target_compile_options(partita_fluid PRIVATE ${PARTITA_WARNINGS})
 
 add_executable(fluid_node fluid_node.cpp)

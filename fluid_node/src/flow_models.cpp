@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "partita/fluid/compressible/gas_solver.hpp"
 #include "partita/fluid/flow_model.hpp"
 #include "partita/fluid/flow_solver.hpp"
+#include "partita/fluid/patch_profile.hpp"
 
 namespace partita::fluid {
 namespace {
@@ -95,7 +98,8 @@ double angle_of_attack(const CaseNode& fs) {
 
 // ---------------------------------------------------------------- incompressible
 
-FlowSettings read_flow_settings(const CaseNode& section) {
+// `profiles` receives the patches whose velocity varies over the patch or in time.
+FlowSettings read_flow_settings(const CaseNode& section, std::map<std::string, PatchProfile>& profiles) {
   FlowSettings s;
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"model", "density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
@@ -131,7 +135,10 @@ FlowSettings read_flow_settings(const CaseNode& section) {
   for (const auto& name : p.keys()) {
     const CaseNode one = p.child(name);
     one.reject_unknown_keys({"velocity", "pressure"});
-    s.patches[name] = {vector3_key(one, "velocity", Eigen::Vector3d::Zero()), one.get_double("pressure", 0.0)};
+    const PatchProfile velocity = one.has("velocity") ? PatchProfile::read(one, "velocity", 3) : PatchProfile::constant({0, 0, 0});
+    if (!velocity.uniform()) profiles.emplace(name, velocity);
+    const auto& v = velocity.uniform() ? velocity.constant_value() : std::vector<double>{0, 0, 0};
+    s.patches[name] = {Eigen::Vector3d(v[0], v[1], v[2]), one.get_double("pressure", 0.0)};
   }
   return s;
 }
@@ -143,7 +150,8 @@ constexpr double kSkewedGrid = 30.0;
 class IncompressibleModel final : public FlowModel {
  public:
   IncompressibleModel(const CaseNode& n, const mesh::Grid& grid, FreeStream& fs) {
-    FlowSettings settings = read_flow_settings(n);
+    FlowSettings settings = read_flow_settings(n, profiles_);
+    for (const auto& [name, value] : settings.patches) named_.insert(name);
     const CaseNode f = n.optional_child("free_stream");
     f.reject_unknown_keys({"speed", "angle_of_attack"});
     if (n.has("free_stream")) {
@@ -176,7 +184,28 @@ class IncompressibleModel final : public FlowModel {
   // PISO needs Courant numbers of order 1 (METHOD.md §9): a warning past 2, a stop past 10
   // (PISO grew from 2.6 to 100 within 25 steps on the medium AGARD grid).
   std::pair<double, double> courant_defaults() const override { return piso_ ? std::pair{2.0, 10.0} : std::pair{0.0, 0.0}; }
+  void set_time(double t) override {
+    // Profiles at the faces' centres: once, or every step when they vary in time or the
+    // grid moves.
+    const auto& m = flow_->mesh();
+    for (const Patch& patch : m.patches) {
+      // By the patch's name, else by its kind if the patch has no entry of its own.
+      auto it = profiles_.find(patch.name);
+      if (it == profiles_.end() && !named_.count(patch.name)) it = profiles_.find(mesh::boundary_name(patch.kind));
+      if (it == profiles_.end()) continue;
+      const PatchProfile& profile = it->second;
+      if (profiles_set_ && !profile.varies_in_time() && !moving_) continue;
+      const std::vector<Eigen::Vector3d> centres(m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start),
+                                                 m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start + patch.size));
+      const auto v = profile.evaluate(centres, t);
+      std::vector<Eigen::Vector3d> faces(centres.size());
+      for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+      flow_->set_patch_velocity(patch.name, std::move(faces));
+    }
+    profiles_set_ = true;
+  }
   ModelStep step(double dt, const mesh::Grid* grid) override {
+    moving_ = moving_ || grid;
     const StepStats st = flow_->step(dt, grid);
     ModelStep m{st.iterations, st.converged, st.courant, st.courant_cell, {}};
     m.monitors = {{"diffusion_number", flow_->diffusion_number(dt)},
@@ -243,6 +272,9 @@ class IncompressibleModel final : public FlowModel {
   double free_stream_pressure_ = 0, density_ = 1;
   int steady_iterations_ = 0;
   double steady_tolerance_ = 1e-6;
+  std::map<std::string, PatchProfile> profiles_;  // patches whose velocity varies over the patch or in time
+  std::set<std::string> named_;                   // the patches entries
+  bool profiles_set_ = false, moving_ = false;
 };
 
 // ---------------------------------------------------------------- compressible

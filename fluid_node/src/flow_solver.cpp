@@ -91,6 +91,19 @@ void FlowSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::V
   flux_old_ = flux_old2_ = flux_prev_ = flux_;
 }
 
+void FlowSolver::set_patch_velocity(const std::string& name, std::vector<Eigen::Vector3d> per_face) {
+  for (std::size_t pi = 0; pi < mesh_.patches.size(); ++pi) {
+    const Patch& p = mesh_.patches[pi];
+    if (p.name != name) continue;
+    if (per_face.size() != p.size)
+      throw std::runtime_error(fmt::format("flow solver: patch '{}' has {} faces, {} velocities given", name, p.size, per_face.size()));
+    face_velocity_[pi] = std::move(per_face);
+    update_boundary_values();  // for a steady start too, which takes them as they are
+    return;
+  }
+  throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
+}
+
 void FlowSolver::update_boundary_values() {
   // Velocity and pressure on every boundary face from its patch kind; fluxes through
   // fixed-velocity faces. Walls move with the grid: their flux is the grid flux.
@@ -99,25 +112,27 @@ void FlowSolver::update_boundary_values() {
     auto it = settings_.patches.find(patch.name);
     if (it == settings_.patches.end()) it = settings_.patches.find(mesh::boundary_name(patch.kind));  // by kind
     const PatchValue value = it == settings_.patches.end() ? PatchValue{} : it->second;
+    const auto profile = face_velocity_.find(pi);
     for (std::size_t f = patch.start; f < patch.start + patch.size; ++f) {
+      const Eigen::Vector3d& given = profile == face_velocity_.end() ? value.velocity : profile->second[f - patch.start];
       const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
       const Eigen::Vector3d& S = mesh_.boundary_area[f];
       const Eigen::Vector3d uP(u_[0][P], u_[1][P], u_[2][P]);
       Eigen::Vector3d ub = uP;
       bool fixed_p = false;
       Boundary kind = patch.kind;
-      if (kind == Boundary::FarField) kind = value.velocity.dot(S) < 0 ? Boundary::Inlet : Boundary::Outlet;
+      if (kind == Boundary::FarField) kind = given.dot(S) < 0 ? Boundary::Inlet : Boundary::Outlet;
       switch (kind) {
         case Boundary::Wall:
           ub = motion_.bvelocity[f];
           bflux_[f] = motion_.bflux[f];
           break;
         case Boundary::Lid:
-          ub = value.velocity;
+          ub = given;
           bflux_[f] = motion_.bflux[f];
           break;
         case Boundary::Inlet:
-          ub = value.velocity;
+          ub = given;
           bflux_[f] = ub.dot(S);
           break;
         case Boundary::Outlet:

@@ -173,6 +173,7 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
                               Monitors& monitors) {
   const auto start = std::chrono::steady_clock::now();
   ModelStep st;
+  flow_->set_time(step.time);
   if (step.step == 0 && !started_steady_) {
     std::string report;
     if (flow_->start_steady(report)) spdlog::info("fluid: initial steady flow: {}", report);

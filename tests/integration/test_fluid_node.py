@@ -169,6 +169,30 @@ class FluidNode(unittest.TestCase):
         if took >= 5.5:  # a progress line every 5 s
             self.assertRegex(log, r"steady start: \d+ of at most 15000 \(residuals momentum")
 
+    def test_a_lid_velocity_given_as_an_expression_runs_as_the_constant(self):
+        # The node path of boundary profiles (set at each step's time): the cavity's lid as
+        # the expressions "1", "0", "0" repeats the constant lid's run bit for bit, and a lid
+        # that speeds up with t does not.
+        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+            case = yaml.safe_load(f)
+        case["time"] = {"dt": 0.02, "steps": 20}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        tmp = h.workdir("fluid-profile")
+        runs = {}
+        with h.Netns() as ns:
+            for name, lid in [("constant", [1.0, 0.0, 0.0]), ("expression", {"expression": ["1", "0", "0"]}),
+                              ("ramp", {"expression": ["min(1, 2*t)", "0", "0"]})]:
+                c = copy.deepcopy(case)
+                c["nodes"]["fluid"]["patches"]["lid"]["velocity"] = lid
+                out = os.path.join(tmp, name)
+                r = h.run(h.write_case(tmp, c, name + ".yaml"), out, ns=ns)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+                keep = lambda row: {k: v for k, v in row.items() if not k.endswith("_seconds")}
+                runs[name] = [keep(row) for row in h.read_csv(os.path.join(out, "monitors.csv"))]
+        self.assertEqual(runs["expression"], runs["constant"])
+        self.assertNotEqual(runs["ramp"][5], runs["constant"][5])
+        self.assertEqual(len(runs["ramp"]), 21)
+
     def test_force_groups_split_the_walls(self):
         # The lid-driven cavity with the coefficients on the lid alone (reference.patches)
         # and force groups: one per side wall and one of all three. Each group is the sum of

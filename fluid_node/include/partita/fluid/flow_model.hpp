@@ -30,6 +30,9 @@ class FlowModel {
   virtual ~FlowModel() = default;
   virtual const FvMesh& mesh() const = 0;
   virtual std::string describe() const = 0;  // for the log: "PISO with 4 correctors", ...
+  // The time at the end of the coming step (t0 before the steady start): boundary values
+  // that vary in time are taken at it.
+  virtual void set_time(double) {}
   virtual ModelStep step(double dt, const mesh::Grid* new_grid) = 0;
   virtual std::vector<std::string> monitor_names() const = 0;  // of ModelStep::monitors, in order
   // The starting solution around the undeformed body (case key initial.steady_iterations);

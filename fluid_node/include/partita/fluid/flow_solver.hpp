@@ -75,6 +75,9 @@ class FlowSolver {
   FlowSolver(const mesh::Grid& grid, FlowSettings settings);
 
   void set_uniform(const Eigen::Vector3d& velocity, double pressure);
+  // The velocity of each face of an inlet, lid or far-field patch (in face order), in
+  // place of the patch's one value from the next step on (a profile of the case file).
+  void set_patch_velocity(const std::string& patch, std::vector<Eigen::Vector3d> per_face);
   // Initial velocity from a function of the cell centre (fluxes interpolated from it).
   void set_velocity(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& field);
   // One time step of size dt. With new_grid the grid moves to it during the step.
@@ -105,6 +108,7 @@ class FlowSolver {
   void restore_state(const std::vector<std::uint8_t>& state);
 
  private:
+  std::map<std::size_t, std::vector<Eigen::Vector3d>> face_velocity_;  // set_patch_velocity's, by patch index
   // The time-integration state a checkpoint holds, for both save_state (const) and
   // restore_state: the current and previous levels (the one before is shifted in from
   // them at the next step), and what BDF2 and the second-order GCL schemes keep of the
