@@ -14,6 +14,36 @@
 #include "partita/mesh/generators.hpp"
 
 namespace partita::fluid {
+namespace {
+
+std::vector<mesh::VtkField> point_fields(const mesh::Block& b, const std::vector<mesh::VtkField>& cells) {
+  // Each point the mean of the block's cells around it (up to eight), as ParaView's
+  // cell-to-point filter does per block: for contours and smooth colouring.
+  const int ci = b.ni - 1, cj = b.nj - 1, ck = b.nk - 1;
+  std::vector<mesh::VtkField> out;
+  for (const auto& f : cells) {
+    mesh::VtkField p{f.name, f.components, std::vector<double>(b.points.size() * static_cast<std::size_t>(f.components), 0.0)};
+    const auto C = static_cast<std::size_t>(f.components);
+    for (int k = 0; k < b.nk; ++k)
+      for (int j = 0; j < b.nj; ++j)
+        for (int i = 0; i < b.ni; ++i) {
+          const std::size_t at = b.index(i, j, k) * C;
+          int count = 0;
+          for (int kk = std::max(k - 1, 0); kk <= std::min(k, ck - 1); ++kk)
+            for (int jj = std::max(j - 1, 0); jj <= std::min(j, cj - 1); ++jj)
+              for (int ii = std::max(i - 1, 0); ii <= std::min(i, ci - 1); ++ii, ++count) {
+                const auto c = static_cast<std::size_t>((kk * cj + jj) * ci + ii) * C;
+                for (std::size_t q = 0; q < C; ++q) p.values[at + q] += f.values[c + q];
+              }
+          for (std::size_t q = 0; q < C; ++q) p.values[at + q] /= count;
+        }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
+
 
 FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance, const std::string& output_dir) {
   n.reject_unknown_keys({"executable", "role", "host", "grid", "surface_mesh", "volume_mesh", "flow", "patches", "initial",
@@ -255,14 +285,15 @@ void FluidNodeSolver::compute(const std::string&, const StepInfo& step, const Fi
     std::size_t at = 0;
     for (auto& b : now.blocks)
       for (auto& p : b.points) p = m.points[at++];
-    std::vector<std::vector<mesh::VtkField>> cells(now.blocks.size());
+    std::vector<std::vector<mesh::VtkField>> cells(now.blocks.size()), points(now.blocks.size());
     std::size_t cell = 0;
     for (std::size_t b = 0; b < now.blocks.size(); ++b) {
       cells[b] = flow_->cell_fields(cell, now.blocks[b].cell_count());
+      points[b] = point_fields(now.blocks[b], cells[b]);
       cell += now.blocks[b].cell_count();
     }
     const std::string stem = fmt::format("step-{:06d}", step.step);
-    mesh::write_vtm(output_dir_, stem, now, {}, cells);
+    mesh::write_vtm(output_dir_, stem, now, points, cells);
     series_->add(step.time, stem + ".vtm");
     // The wall patches alone, as surfaces with the published point pressure: the deforming
     // wing in ParaView without slicing the volume.

@@ -193,6 +193,38 @@ class FluidNode(unittest.TestCase):
         self.assertNotEqual(runs["ramp"][5], runs["constant"][5])
         self.assertEqual(len(runs["ramp"]), 21)
 
+    def test_vtk_output_holds_point_values_too(self):
+        # Each point's value is the mean of the block's cells around it (issue 19: the VTK
+        # series had cell values only): on the 32 x 32 cavity an interior point of the
+        # one-cell-thick grid is the mean of its four cells, a corner point its one cell's.
+        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+            case = yaml.safe_load(f)
+        case["time"] = {"dt": 0.02, "steps": 5}
+        case["nodes"]["fluid"]["output"]["vtk_every"] = 5
+        tmp = h.workdir("fluid-vtk-points")
+        out = os.path.join(tmp, "run")
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(out, "fluid", "step-000005", "block-1.vts"), "rb") as f:
+            data = f.read()
+        head, _, raw = data.partition(b'<AppendedData encoding="raw">')
+        raw = raw[raw.index(b"_") + 1:]
+
+        def arrays(section):
+            found = {}
+            for m in re.finditer(rb'Name="(\w+)" NumberOfComponents="(\d)" format="appended" offset="(\d+)"', section):
+                (size,) = np.frombuffer(raw, "<u8", 1, int(m.group(3)))
+                found[m.group(1).decode()] = np.frombuffer(raw, "<f8", int(size) // 8, int(m.group(3)) + 8)
+            return found
+        point_part, _, cell_part = head.partition(b"<CellData>")
+        points, cells = arrays(point_part), arrays(cell_part)
+        p_point = points["pressure"].reshape(2, 33, 33)  # k, j, i
+        p_cell = cells["pressure"].reshape(32, 32)       # j, i
+        self.assertAlmostEqual(p_point[0, 10, 10], p_cell[9:11, 9:11].mean(), places=12)
+        self.assertAlmostEqual(p_point[1, 0, 0], p_cell[0, 0], places=12)
+        self.assertEqual(points["velocity"].size, 3 * 2 * 33 * 33)
+
     def test_force_groups_split_the_walls(self):
         # The lid-driven cavity with the coefficients on the lid alone (reference.patches)
         # and force groups: one per side wall and one of all three. Each group is the sum of
