@@ -279,7 +279,13 @@ class IncompressibleModel final : public FlowModel {
 
 // ---------------------------------------------------------------- compressible
 
-GasSettings read_gas_settings(const CaseNode& section) {
+// A compressible patch's values as profiles (velocity, static or total pressure, temperature).
+struct GasProfiles {
+  PatchProfile velocity, pressure, temperature;
+};
+
+// `profiles` receives the patches whose values vary over the patch or in time.
+GasSettings read_gas_settings(const CaseNode& section, std::map<std::string, GasProfiles>& profiles) {
   GasSettings s;
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"model", "inviscid", "gas", "outer_iterations", "outer_tolerance", "correctors", "relax_velocity",
@@ -329,10 +335,17 @@ GasSettings read_gas_settings(const CaseNode& section) {
     } catch (const std::exception& e) {
       one.fail("condition", e.what());
     }
-    v.velocity = vector3_key(one, "velocity", Eigen::Vector3d::Zero());
-    v.pressure = one.get_double("pressure", 0.0);
-    v.temperature = one.get_double("temperature", 0.0);
+    auto read = [&](const char* key, int components) {
+      return one.has(key) ? PatchProfile::read(one, key, components) : PatchProfile::constant(std::vector<double>(components, 0.0));
+    };
+    GasProfiles g{read("velocity", 3), read("pressure", 1), read("temperature", 1)};
+    // A profile's one value stands in until the faces get theirs (positive, for the checks).
+    auto one_value = [](const PatchProfile& q, std::size_t c) { return q.uniform() ? q.constant_value()[c] : 1.0; };
+    v.velocity = Eigen::Vector3d(one_value(g.velocity, 0), one_value(g.velocity, 1), one_value(g.velocity, 2));
+    v.pressure = one_value(g.pressure, 0);
+    v.temperature = one_value(g.temperature, 0);
     s.patches[name] = v;
+    if (!g.velocity.uniform() || !g.pressure.uniform() || !g.temperature.uniform()) profiles.emplace(name, std::move(g));
   }
   return s;
 }
@@ -341,7 +354,8 @@ class CompressibleModel final : public FlowModel {
  public:
   CompressibleModel(const CaseNode& n, const mesh::Grid& grid, FreeStream& fs) {
     if (n.has("free_stream_pressure")) n.fail("free_stream_pressure", "is for incompressible flow: give free_stream.pressure");
-    GasSettings s = read_gas_settings(n);
+    GasSettings s = read_gas_settings(n, profiles_);
+    for (const auto& [name, value] : s.patches) named_.insert(name);
     // free_stream: Mach number (or speed, or both), angle of attack, and two of pressure, density,
     // temperature, speed of sound.
     const CaseNode f = n.optional_child("free_stream");
@@ -414,7 +428,26 @@ class CompressibleModel final : public FlowModel {
   }
   const FvMesh& mesh() const override { return flow_->mesh(); }
   std::string describe() const override { return describe_; }
+  void set_time(double t) override {
+    const auto& m = flow_->mesh();
+    for (const Patch& patch : m.patches) {
+      auto it = profiles_.find(patch.name);  // by name, else by kind (as the solver's own lookup)
+      if (it == profiles_.end() && !named_.count(patch.name)) it = profiles_.find(mesh::boundary_name(patch.kind));
+      if (it == profiles_.end()) continue;
+      const GasProfiles& g = it->second;
+      const bool in_time = g.velocity.varies_in_time() || g.pressure.varies_in_time() || g.temperature.varies_in_time();
+      if (profiles_set_ && !in_time && !moving_) continue;
+      const std::vector<Eigen::Vector3d> centres(m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start),
+                                                 m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start + patch.size));
+      const auto u = g.velocity.evaluate(centres, t), p = g.pressure.evaluate(centres, t), T = g.temperature.evaluate(centres, t);
+      std::vector<GasPatchValue> faces(centres.size());
+      for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = {GasCondition::Default, {u[3 * i], u[3 * i + 1], u[3 * i + 2]}, p[i], T[i]};
+      flow_->set_patch_values(patch.name, std::move(faces));
+    }
+    profiles_set_ = true;
+  }
   ModelStep step(double dt, const mesh::Grid* grid) override {
+    moving_ = moving_ || grid;
     const GasStepStats st = flow_->step(dt, grid);
     ModelStep m{st.iterations, st.converged, st.courant, st.courant_cell, {}};
     double mach = 0;
@@ -485,6 +518,9 @@ class CompressibleModel final : public FlowModel {
   std::string describe_;
   double p_inf_ = 0, T_inf_ = 0, rho_inf_ = 1, u_inf_ = 0, pseudo_courant_ = 100;
   int pseudo_steps_ = 0, pseudo_outer_ = 5;
+  std::map<std::string, GasProfiles> profiles_;  // patches whose values vary over the patch or in time
+  std::set<std::string> named_;                  // the patches entries
+  bool profiles_set_ = false, moving_ = false;
 };
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -157,6 +158,48 @@ TEST(PatchProfiles, BadProfilesNameTheKey) {
       EXPECT_NE(what.find(message), std::string::npos) << what;
     }
   }
+}
+
+TEST(PatchProfiles, TotalTemperatureProfileInAChannelKeepsTheMachNumber) {
+  // Inviscid flow along a straight channel from a total-pressure inlet at p0 = 1e5 Pa with
+  // the total temperature T0(y) = 300 (1 + 0.2 y) to a static outlet at 0.9 p0: parallel
+  // flow with a uniform static pressure, so every streamline has the Mach number of
+  // p/p0 = 0.9, M = sqrt(5 ((1/0.9)^(2/7) - 1)) = 0.3910 (Anderson, Modern Compressible Flow,
+  // eq. 3.30), T = T0(y) / (1 + M^2/5) and u = M sqrt(gamma R T).
+  const YAML::Node node = YAML::Load(
+      "{flow: {model: compressible, inviscid: true, outer_iterations: 20}, "
+      "patches: {inlet: {condition: total-inlet, velocity: [1, 0, 0], pressure: 1.0e5, temperature: {expression: \"300*(1+0.2*y)\"}}, "
+      "outlet: {condition: static-outlet, pressure: 9.0e4}}, "
+      "initial: {velocity: [0, 0, 0], pressure: 9.0e4, temperature: 300, pseudo_steps: 400, pseudo_courant: 50, pseudo_outer: 20}}");
+  const CaseNode section("case.yaml", "nodes.fluid", node);
+  mesh::BoxSpec box;
+  box.points = {21, 11, 2};
+  box.lengths = {2.0, 1.0, 0.1};
+  box.faces = {{{mesh::Boundary::Inlet, "inlet"}, {mesh::Boundary::Outlet, "outlet"}, {mesh::Boundary::Slip, ""},
+                {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}}};
+  FreeStream fs;
+  auto model = make_flow_model(section, mesh::box_grid(box), fs);
+  model->set_time(0.0);
+  std::string report;
+  model->start_steady(report);
+  std::vector<double> T, u;
+  for (const auto& f : model->cell_fields(0, model->mesh().cells())) {
+    if (f.name == "temperature") T = f.values;
+    if (f.name == "velocity")
+      for (std::size_t i = 0; i < f.values.size(); i += 3) u.push_back(f.values[i]);
+  }
+  const double M = std::sqrt(5 * (std::pow(1 / 0.9, 2.0 / 7.0) - 1));
+  double worst_T = 0, worst_u = 0;
+  for (std::size_t c = 0; c < model->mesh().cells(); ++c) {
+    const Eigen::Vector3d& x = model->mesh().centre[c];
+    if (x.x() < 1.0) continue;  // the downstream half
+    const double T_exact = 300 * (1 + 0.2 * x.y()) / (1 + M * M / 5);
+    worst_T = std::max(worst_T, std::abs(T[c] / T_exact - 1));
+    worst_u = std::max(worst_u, std::abs(u[c] / (M * std::sqrt(1.4 * 287.05 * T_exact)) - 1));
+  }
+  std::printf("channel with T0(y): %s; largest |T/T_exact - 1| %.2e, |u/u_exact - 1| %.2e\n", report.c_str(), worst_T, worst_u);
+  EXPECT_LT(worst_T, 0.005);
+  EXPECT_LT(worst_u, 0.005);
 }
 
 }  // namespace

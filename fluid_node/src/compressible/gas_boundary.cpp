@@ -116,6 +116,28 @@ GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : sett
     if (std::none_of(mesh.patches.begin(), mesh.patches.end(),
                      [&](const Patch& p) { return p.name == name || name == mesh::boundary_name(p.kind); }))
       throw std::runtime_error(fmt::format("compressible flow solver: no patch named '{}' (nor of that kind) in the grid", name));
+  face_values_.resize(mesh.patches.size());
+}
+
+void GasBoundary::set_face_values(const FvMesh& mesh, std::size_t pi, std::vector<GasPatchValue> values) {
+  const Patch& patch = mesh.patches.at(pi);
+  if (values.size() != patch.size)
+    throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' has {} faces, {} values given", patch.name, patch.size,
+                                         values.size()));
+  const GasCondition c = conditions_[pi];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const Eigen::Vector3d& x = mesh.boundary_centre[patch.start + i];
+    const bool needs_p = c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
+                         c == GasCondition::StaticOutlet;
+    const bool needs_T = needs_value(c) && c != GasCondition::StaticOutlet;
+    if ((needs_p && !(values[i].pressure > 0)) || (needs_T && !(values[i].temperature > 0)))
+      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}) at ({:g}, {:g}, {:g}): pressure {:g} and "
+                                           "temperature {:g} of its profile must be positive",
+                                           patch.name, gas_condition_name(c), x.x(), x.y(), x.z(), values[i].pressure,
+                                           values[i].temperature));
+    values[i].condition = c;
+  }
+  face_values_[pi] = std::move(values);
 }
 
 void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotion& motion, GasBoundaryState& b) const {
@@ -159,8 +181,8 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
   for (std::size_t pi = 0; pi < mesh.patches.size(); ++pi) {
     const Patch& patch = mesh.patches[pi];
     const GasCondition condition = conditions_[pi];
-    const GasPatchValue& v = values_[pi];
     for (std::size_t f = patch.start; f < patch.start + patch.size; ++f) {
+      const GasPatchValue& v = face_values_[pi].empty() ? values_[pi] : face_values_[pi][f - patch.start];
       const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
       const Eigen::Vector3d& S = mesh.boundary_area[f];
       const Eigen::Vector3d n = S.normalized();

@@ -61,6 +61,12 @@ void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d
   steps_ = 0;
 }
 
+void GasSolver::set_patch_values(const std::string& name, std::vector<GasPatchValue> per_face) {
+  const Patch& p = patch(name);
+  boundary_.set_face_values(mesh_, static_cast<std::size_t>(&p - mesh_.patches.data()), std::move(per_face));
+  refresh_boundary();
+}
+
 void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, motion_, bstate_); }
 
 void GasSolver::move_grid(double dt, const mesh::Grid& grid) {

@@ -19,11 +19,15 @@ class GasBoundary {
   // Walls move with the grid (motion's boundary velocities); mass fluxes are relative to it.
   void update(const FvMesh& mesh, const GasFields& fields, const GridMotion& motion, GasBoundaryState& state) const;
   GasCondition condition(std::size_t patch) const { return conditions_[patch]; }
+  // Values per face of a patch (face order), in place of its one value (a profile of the
+  // case file); the condition stays. Errors name the patch and the face's centre.
+  void set_face_values(const FvMesh& mesh, std::size_t patch, std::vector<GasPatchValue> values);
 
  private:
   const GasSettings* settings_;
   std::vector<GasCondition> conditions_;  // per patch, Default resolved
   std::vector<GasPatchValue> values_;     // per patch
+  std::vector<std::vector<GasPatchValue>> face_values_;  // per patch: per face, or empty (values_)
   std::vector<char> no_slip_;             // per patch
   mutable std::vector<Eigen::Vector3d> gp_, gT_;  // work: cell gradients of p and T
 };

@@ -43,6 +43,9 @@ class GasSolver {
   void set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field);
   // One time step of size dt; with new_grid the grid moves to it during the step.
   GasStepStats step(double dt, const mesh::Grid* new_grid = nullptr);
+  // The values of each face of a patch (face order) in place of its one value, from the
+  // next outer iteration on (a profile of the case file).
+  void set_patch_values(const std::string& patch, std::vector<GasPatchValue> per_face);
   // Steady: no time derivative, SIMPLE with the settings' relaxation until the residuals
   // fall below tolerance.
   GasStepStats solve_steady(int max_iterations, double tolerance);
