@@ -100,6 +100,10 @@ long CaseNode::get_int(const std::string& key) const {
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || errno == ERANGE)
     fail(key, fmt::format("expected an integer, got '{}'", text));
+  // Every integer key is a count, an index or a step: beyond 32 bits it is a typo, and the
+  // readers' int and uint32 conversions would wrap it (4294967297 became 1).
+  if (v > 2147483647L || v < -2147483647L)
+    fail(key, fmt::format("{} is out of range (integers here are at most 2147483647 in magnitude)", text));
   return v;
 }
 long CaseNode::get_int(const std::string& key, long fallback) const {

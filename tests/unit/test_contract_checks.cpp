@@ -95,6 +95,15 @@ TEST(CaseFile, ErrorsNameTheFileLineAndKey) {
     EXPECT_NE(std::string(e.what()).find("key 'time.steps': unknown key (allowed here: dt)"), std::string::npos);
   }
   EXPECT_THROW(CaseNode::load("/nonexistent/case.yaml"), ConfigError);
+  // An integer beyond 32 bits is refused, not wrapped by the readers' int conversions.
+  const CaseNode big("big.yaml", "coupling", YAML::Load("{max_iterations: 4294967297, fine: 2147483647}"));
+  EXPECT_EQ(big.get_int("fine"), 2147483647L);
+  try {
+    big.get_int("max_iterations");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'coupling.max_iterations': 4294967297 is out of range"), std::string::npos) << e.what();
+  }
   const std::string broken = write_file("partita_case_broken.yaml", "time: [1, 2\n");
   try {
     CaseNode::load(broken);
