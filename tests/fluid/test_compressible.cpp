@@ -692,8 +692,8 @@ TEST(GasCheckpoint, RestoreRepeatsTheStepsOnAMovingGridBitForBit) {
 TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
   // The Re 100 lid-driven cavity with the lid at Mach 0.05 (R = 1, T = 1, p = 1: rho = 1,
   // c = 1.183), marched to steady state, against Ghia et al. (1982) and against the
-  // incompressible solver on the same 32 x 32 grid.
-  const int n = 32;
+  // incompressible solver on the same 64 x 64 grid.
+  const int n = 64;
   const double U = 0.05 * std::sqrt(1.4);
   GasSettings s;
   s.gas.R = 1.0;
@@ -741,9 +741,10 @@ TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {
               "(away from the lid corners) "
               "at (%.3f, %.3f); |u - Ghia| max %.4f (incompressible %.4f), |v - Ghia| max %.4f (%.4f)\n",
               n, n, steps, mach, difference, where.x(), where.y(), e.u_error, ei.u_error, e.v_error, ei.v_error);
-  // Measured 0.0116 right under the lid (the 1 % is missed there; 0.0004 on the
-  // centrelines, where Ghia's table is).
-  EXPECT_LT(difference, 0.015);
+  // Measured 0.0021 right under the lid at 64 x 64; at 32 x 32 it was 0.0116: the two
+  // solvers' discretizations differ there (convective form, deferred van Leer), and the
+  // difference falls with the grid (order 2.5).
+  EXPECT_LT(difference, 0.01);
   EXPECT_LT(std::abs(e.u_error - ei.u_error), 0.01);
   EXPECT_LT(std::abs(e.v_error - ei.v_error), 0.01);
 }
