@@ -385,7 +385,8 @@ class Coordinator {
       progress(step_, time, count, wall);
       // Every K-th step, the last one too: a run continues in legs (a case with more steps,
       // restarted from the last step of the one before).
-      if (config_.checkpoint_every > 0 && n > 0 && n % config_.checkpoint_every == 0) checkpoint(step_, iteration_, time);
+      if (config_.checkpoint_every > 0 && n > 0 && (n % config_.checkpoint_every == 0 || n == config_.steps))
+        checkpoint(step_, iteration_, time);
     }
   }
 

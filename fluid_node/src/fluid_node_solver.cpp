@@ -119,9 +119,11 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   }
   std::size_t skewed = 0;
   const double skew = flow_->mesh().worst_non_orthogonality(&skewed);
-  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}; worst non-orthogonality {:.1f} degrees (the face of {})",
-               instance, flow_->mesh().cells(), flow_->mesh().faces(), walls_.size(), flow_->describe(), skew,
-               flow_->mesh().describe_cell(static_cast<std::size_t>(flow_->mesh().owner[skewed])));
+  spdlog::info("{}: {} cells, {} interior faces, {} wall patches; {}; worst non-orthogonality {:.1f} degrees{}", instance,
+               flow_->mesh().cells(), flow_->mesh().faces(), walls_.size(), flow_->describe(), skew,
+               flow_->mesh().faces() == 0 ? ""
+                                          : fmt::format(" (the face of {})", flow_->mesh().describe_cell(
+                                                                                static_cast<std::size_t>(flow_->mesh().owner[skewed]))));
 }
 
 std::vector<Stage> FluidNodeSolver::stages() const {

@@ -202,5 +202,53 @@ TEST(PatchProfiles, TotalTemperatureProfileInAChannelKeepsTheMachNumber) {
   EXPECT_LT(worst_u, 0.005);
 }
 
+// The channel of TotalTemperatureProfileInAChannelKeepsTheMachNumber with the inlet's total
+// temperature given as `T0`, started from rest, without a steady start.
+std::unique_ptr<FlowModel> gas_channel(const std::string& T0) {
+  const YAML::Node node = YAML::Load(
+      "{flow: {model: compressible, inviscid: true, outer_iterations: 5}, "
+      "patches: {inlet: {condition: total-inlet, velocity: [1, 0, 0], pressure: 1.0e5, temperature: " + T0 + "}, "
+      "outlet: {condition: static-outlet, pressure: 9.0e4}}, initial: {velocity: [0, 0, 0], pressure: 9.0e4, temperature: 300}}");
+  mesh::BoxSpec box;
+  box.points = {21, 11, 2};
+  box.lengths = {2.0, 1.0, 0.1};
+  box.faces = {{{mesh::Boundary::Inlet, "inlet"}, {mesh::Boundary::Outlet, "outlet"}, {mesh::Boundary::Slip, ""},
+                {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}}};
+  FreeStream fs;
+  return make_flow_model(CaseNode("case.yaml", "nodes.fluid", node), mesh::box_grid(box), fs);
+}
+std::vector<double> all_fields(const FlowModel& m) {
+  std::vector<double> v;
+  for (const auto& f : m.cell_fields(0, m.mesh().cells())) v.insert(v.end(), f.values.begin(), f.values.end());
+  return v;
+}
+
+TEST(PatchProfiles, CompressibleProfilesRunAsTheConstantAndRestartBitForBit) {
+  // An expression that is the constant gives the constant's run bit for bit (the initial
+  // boundary state is rebuilt with the faces' values), and a run restarted from a
+  // checkpoint with a profile that varies over the inlet repeats the uninterrupted one.
+  const double dt = 1e-3;
+  auto run = [&](FlowModel& m, int from, int to) {
+    for (int n = from; n <= to; ++n) {
+      m.set_time(n * dt);
+      m.step(dt, nullptr);
+    }
+  };
+  auto constant = gas_channel("300"), expression = gas_channel("{expression: \"300\"}");
+  run(*constant, 1, 4);
+  run(*expression, 1, 4);
+  EXPECT_EQ(all_fields(*expression), all_fields(*constant));
+  const std::string varying = "{expression: \"300*(1+0.2*y)\"}";
+  auto whole = gas_channel(varying);
+  run(*whole, 1, 2);
+  const auto saved = whole->save_state();
+  run(*whole, 3, 5);
+  auto restarted = gas_channel(varying);
+  restarted->restore_state(saved);
+  run(*restarted, 3, 5);
+  EXPECT_EQ(all_fields(*restarted), all_fields(*whole));
+  EXPECT_NE(all_fields(*whole), all_fields(*constant));
+}
+
 }  // namespace
 }  // namespace partita::fluid

@@ -33,7 +33,7 @@ class Restart(unittest.TestCase):
         # folder of step 30; a restart with another time step, or into the run's own folder,
         # is refused naming what differs.
         tmp = h.workdir("restart-legs")
-        leg1 = h.oscillator_case(time={"dt": 0.01, "steps": 30}, run={"checkpoint_every": 10})
+        leg1 = h.oscillator_case(time={"dt": 0.01, "steps": 30}, run={"checkpoint_every": 20})  # 20, and the last
         whole = h.oscillator_case(time={"dt": 0.01, "steps": 50}, run={"checkpoint_every": 10})
         first, second, ref = (os.path.join(tmp, n) for n in ("first", "second", "whole"))
         with h.Netns() as ns:

@@ -50,6 +50,15 @@ void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d
     now_.vflux[f] = (w * now_.velocity(o) + (1 - w) * now_.velocity(n)).dot(mesh_.area[f]);
     now_.mflux[f] = (now_.vflux[f] >= 0 ? now_.rho[o] : now_.rho[n]) * now_.vflux[f];
   }
+  start_boundary();
+  steps_ = 0;
+}
+
+void GasSolver::start_boundary() {
+  // The boundary state of the initial fields, from scratch (p and T at the faces taken
+  // from the cells), and the boundary fluxes it gives.
+  bstate_.p.clear();
+  bstate_.T.clear();
   refresh_boundary();
   for (std::size_t f = 0; f < mesh_.boundary_faces(); ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
@@ -58,13 +67,16 @@ void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d
     now_.bmflux[f] = bstate_.flow[f] == FaceFlow::Inflow ? bstate_.mflux[f] : now_.rho[P] * now_.bvflux[f];
   }
   old_ = old2_ = prev_ = now_;
-  steps_ = 0;
 }
 
 void GasSolver::set_patch_values(const std::string& name, std::vector<GasPatchValue> per_face) {
   const Patch& p = patch(name);
   boundary_.set_face_values(mesh_, static_cast<std::size_t>(&p - mesh_.patches.data()), std::move(per_face));
-  refresh_boundary();
+  // Before the first step the initial boundary state is built again with them, as
+  // set_state built it with the patch's stand-in value; later the outer iterations take
+  // them up (a refresh here would change a restarted run's state: the boundary update
+  // starts from the last one's face values).
+  if (steps_ == 0) start_boundary();
 }
 
 void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, motion_, bstate_); }

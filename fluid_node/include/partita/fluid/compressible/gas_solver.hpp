@@ -92,6 +92,7 @@ class GasSolver {
     return v;
   }
   void refresh_boundary();
+  void start_boundary();  // the initial fields' boundary state and fluxes, from scratch
   void extrapolate_start();
   const Patch& patch(const std::string& name) const;
 
