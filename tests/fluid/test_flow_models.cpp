@@ -26,7 +26,7 @@ std::vector<double> cavity_steps(const std::string& flow) {
   for (auto& f : box.faces) f = {mesh::Boundary::Wall, ""};
   box.faces[3] = {mesh::Boundary::Lid, "lid"};
   FreeStream fs;
-  auto model = make_flow_model(section, mesh::box_grid(box), fs);
+  auto model = make_flow_model(section, gas_channel_grid(), fs);
   for (int n = 0; n < 3; ++n) model->step(0.05, nullptr);
   std::vector<double> u;
   for (const auto& f : model->cell_fields(0, model->mesh().cells())) u.insert(u.end(), f.values.begin(), f.values.end());
@@ -160,6 +160,16 @@ TEST(PatchProfiles, BadProfilesNameTheKey) {
   }
 }
 
+// A straight channel 2 long and 1 high, 20 x 10 cells, one deep, slip walls, inlet and outlet.
+mesh::Grid gas_channel_grid() {
+  mesh::BoxSpec box;
+  box.points = {21, 11, 2};
+  box.lengths = {2.0, 1.0, 0.1};
+  box.faces = {{{mesh::Boundary::Inlet, "inlet"}, {mesh::Boundary::Outlet, "outlet"}, {mesh::Boundary::Slip, ""},
+                {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}}};
+  return mesh::box_grid(box);
+}
+
 TEST(PatchProfiles, TotalTemperatureProfileInAChannelKeepsTheMachNumber) {
   // Inviscid flow along a straight channel from a total-pressure inlet at p0 = 1e5 Pa with
   // the total temperature T0(y) = 300 (1 + 0.2 y) to a static outlet at 0.9 p0: parallel
@@ -172,13 +182,8 @@ TEST(PatchProfiles, TotalTemperatureProfileInAChannelKeepsTheMachNumber) {
       "outlet: {condition: static-outlet, pressure: 9.0e4}}, "
       "initial: {velocity: [0, 0, 0], pressure: 9.0e4, temperature: 300, pseudo_steps: 400, pseudo_courant: 50, pseudo_outer: 20}}");
   const CaseNode section("case.yaml", "nodes.fluid", node);
-  mesh::BoxSpec box;
-  box.points = {21, 11, 2};
-  box.lengths = {2.0, 1.0, 0.1};
-  box.faces = {{{mesh::Boundary::Inlet, "inlet"}, {mesh::Boundary::Outlet, "outlet"}, {mesh::Boundary::Slip, ""},
-                {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}}};
   FreeStream fs;
-  auto model = make_flow_model(section, mesh::box_grid(box), fs);
+  auto model = make_flow_model(section, gas_channel_grid(), fs);
   model->set_time(0.0);
   std::string report;
   model->start_steady(report);
@@ -209,13 +214,8 @@ std::unique_ptr<FlowModel> gas_channel(const std::string& T0) {
       "{flow: {model: compressible, inviscid: true, outer_iterations: 5}, "
       "patches: {inlet: {condition: total-inlet, velocity: [1, 0, 0], pressure: 1.0e5, temperature: " + T0 + "}, "
       "outlet: {condition: static-outlet, pressure: 9.0e4}}, initial: {velocity: [0, 0, 0], pressure: 9.0e4, temperature: 300}}");
-  mesh::BoxSpec box;
-  box.points = {21, 11, 2};
-  box.lengths = {2.0, 1.0, 0.1};
-  box.faces = {{{mesh::Boundary::Inlet, "inlet"}, {mesh::Boundary::Outlet, "outlet"}, {mesh::Boundary::Slip, ""},
-                {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}, {mesh::Boundary::Slip, ""}}};
   FreeStream fs;
-  return make_flow_model(CaseNode("case.yaml", "nodes.fluid", node), mesh::box_grid(box), fs);
+  return make_flow_model(CaseNode("case.yaml", "nodes.fluid", node), gas_channel_grid(), fs);
 }
 std::vector<double> all_fields(const FlowModel& m) {
   std::vector<double> v;
