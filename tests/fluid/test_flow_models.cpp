@@ -26,7 +26,7 @@ std::vector<double> cavity_steps(const std::string& flow) {
   for (auto& f : box.faces) f = {mesh::Boundary::Wall, ""};
   box.faces[3] = {mesh::Boundary::Lid, "lid"};
   FreeStream fs;
-  auto model = make_flow_model(section, gas_channel_grid(), fs);
+  auto model = make_flow_model(section, mesh::box_grid(box), fs);
   for (int n = 0; n < 3; ++n) model->step(0.05, nullptr);
   std::vector<double> u;
   for (const auto& f : model->cell_fields(0, model->mesh().cells())) u.insert(u.end(), f.values.begin(), f.values.end());
