@@ -338,14 +338,14 @@ GasSettings read_gas_settings(const CaseNode& section, std::map<std::string, Gas
     auto read = [&](const char* key, int components) {
       return one.has(key) ? PatchProfile::read(one, key, components) : PatchProfile::constant(std::vector<double>(components, 0.0));
     };
-    GasProfiles g{read("velocity", 3), read("pressure", 1), read("temperature", 1)};
+    GasProfiles given{read("velocity", 3), read("pressure", 1), read("temperature", 1)};
     // A profile's one value stands in until the faces get theirs (positive, for the checks).
     auto one_value = [](const PatchProfile& q, std::size_t c) { return q.uniform() ? q.constant_value()[c] : 1.0; };
-    v.velocity = Eigen::Vector3d(one_value(g.velocity, 0), one_value(g.velocity, 1), one_value(g.velocity, 2));
-    v.pressure = one_value(g.pressure, 0);
-    v.temperature = one_value(g.temperature, 0);
+    v.velocity = Eigen::Vector3d(one_value(given.velocity, 0), one_value(given.velocity, 1), one_value(given.velocity, 2));
+    v.pressure = one_value(given.pressure, 0);
+    v.temperature = one_value(given.temperature, 0);
     s.patches[name] = v;
-    if (!g.velocity.uniform() || !g.pressure.uniform() || !g.temperature.uniform()) profiles.emplace(name, std::move(g));
+    if (!given.velocity.uniform() || !given.pressure.uniform() || !given.temperature.uniform()) profiles.emplace(name, std::move(given));
   }
   return s;
 }
