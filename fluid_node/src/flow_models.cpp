@@ -143,6 +143,21 @@ FlowSettings read_flow_settings(const CaseNode& section, std::map<std::string, P
   return s;
 }
 
+// Each patch with a profile — by its name, else by its kind if it has no entry of its own
+// (`named`), as the solvers look up their patch values — with its face centres.
+template <typename Profile, typename Apply>
+void for_profiled_patches(const FvMesh& m, const std::map<std::string, Profile>& profiles, const std::set<std::string>& named,
+                          Apply apply) {
+  for (const Patch& patch : m.patches) {
+    auto it = profiles.find(patch.name);
+    if (it == profiles.end() && !named.count(patch.name)) it = profiles.find(mesh::boundary_name(patch.kind));
+    if (it == profiles.end()) continue;
+    const std::vector<Eigen::Vector3d> centres(m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start),
+                                               m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start + patch.size));
+    apply(patch, it->second, centres);
+  }
+}
+
 // Non-orthogonality [degrees] from which a run without non-orthogonal correctors is told
 // about them when it diverges.
 constexpr double kSkewedGrid = 30.0;
@@ -187,21 +202,13 @@ class IncompressibleModel final : public FlowModel {
   void set_time(double t) override {
     // Profiles at the faces' centres: once, or every step when they vary in time or the
     // grid moves.
-    const auto& m = flow_->mesh();
-    for (const Patch& patch : m.patches) {
-      // By the patch's name, else by its kind if the patch has no entry of its own.
-      auto it = profiles_.find(patch.name);
-      if (it == profiles_.end() && !named_.count(patch.name)) it = profiles_.find(mesh::boundary_name(patch.kind));
-      if (it == profiles_.end()) continue;
-      const PatchProfile& profile = it->second;
-      if (profiles_set_ && !profile.varies_in_time() && !moving_) continue;
-      const std::vector<Eigen::Vector3d> centres(m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start),
-                                                 m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start + patch.size));
+    for_profiled_patches(flow_->mesh(), profiles_, named_, [&](const Patch& patch, const PatchProfile& profile, const auto& centres) {
+      if (profiles_set_ && !profile.varies_in_time() && !moving_) return;
       const auto v = profile.evaluate(centres, t);
       std::vector<Eigen::Vector3d> faces(centres.size());
       for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
       flow_->set_patch_velocity(patch.name, std::move(faces));
-    }
+    });
     profiles_set_ = true;
   }
   ModelStep step(double dt, const mesh::Grid* grid) override {
@@ -429,21 +436,14 @@ class CompressibleModel final : public FlowModel {
   const FvMesh& mesh() const override { return flow_->mesh(); }
   std::string describe() const override { return describe_; }
   void set_time(double t) override {
-    const auto& m = flow_->mesh();
-    for (const Patch& patch : m.patches) {
-      auto it = profiles_.find(patch.name);  // by name, else by kind (as the solver's own lookup)
-      if (it == profiles_.end() && !named_.count(patch.name)) it = profiles_.find(mesh::boundary_name(patch.kind));
-      if (it == profiles_.end()) continue;
-      const GasProfiles& g = it->second;
+    for_profiled_patches(flow_->mesh(), profiles_, named_, [&](const Patch& patch, const GasProfiles& g, const auto& centres) {
       const bool in_time = g.velocity.varies_in_time() || g.pressure.varies_in_time() || g.temperature.varies_in_time();
-      if (profiles_set_ && !in_time && !moving_) continue;
-      const std::vector<Eigen::Vector3d> centres(m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start),
-                                                 m.boundary_centre.begin() + static_cast<std::ptrdiff_t>(patch.start + patch.size));
+      if (profiles_set_ && !in_time && !moving_) return;
       const auto u = g.velocity.evaluate(centres, t), p = g.pressure.evaluate(centres, t), T = g.temperature.evaluate(centres, t);
       std::vector<GasPatchValue> faces(centres.size());
       for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = {GasCondition::Default, {u[3 * i], u[3 * i + 1], u[3 * i + 2]}, p[i], T[i]};
       flow_->set_patch_values(patch.name, std::move(faces));
-    }
+    });
     profiles_set_ = true;
   }
   ModelStep step(double dt, const mesh::Grid* grid) override {

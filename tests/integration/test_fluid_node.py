@@ -24,6 +24,15 @@ def deterministic(rows):
     return [[r[k] for k in keep] for r in rows]
 
 
+def cavity_case(dt, steps, vtk_every):
+    """cases/cavity.yaml with another time step, step count and VTK interval."""
+    with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
+        case = yaml.safe_load(f)
+    case["time"] = {"dt": dt, "steps": steps}
+    case["nodes"]["fluid"]["output"]["vtk_every"] = vtk_every
+    return case
+
+
 class FluidNode(unittest.TestCase):
     def test_chain_lifts_and_bends_the_wing_and_restarts_bit_for_bit(self):
         tmp = h.workdir("fluid-chain")
@@ -121,10 +130,7 @@ class FluidNode(unittest.TestCase):
     def test_a_diverging_flow_stops_naming_the_cell(self):
         # The cavity at 50 times its time step: PISO's Courant number passes courant_stop in
         # the first step, and the run stops there with the cell, not with garbage later.
-        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
-            case = yaml.safe_load(f)
-        case["time"] = {"dt": 1.0, "steps": 5}
-        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        case = cavity_case(dt=1.0, steps=5, vtk_every=0)
         tmp = h.workdir("fluid-diverging")
         out = os.path.join(tmp, "run")
         with h.Netns() as ns:
@@ -152,12 +158,9 @@ class FluidNode(unittest.TestCase):
         # initial.steady_iterations runs inside step 0, longer than run.step_timeout (1 s):
         # step 0 has its own deadline (run.start_timeout, an hour by default), and the node's
         # log shows the iterations every 5 s.
-        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
-            case = yaml.safe_load(f)
-        case["time"] = {"dt": 0.01, "steps": 2}
+        case = cavity_case(dt=0.01, steps=2, vtk_every=0)
         case["run"] = {"step_timeout": 1}
         case["nodes"]["fluid"]["initial"] = {"steady_iterations": 15000, "steady_tolerance": 1e-15}
-        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
         tmp = h.workdir("fluid-steady-start")
         out = os.path.join(tmp, "run")
         with h.Netns() as ns:
@@ -173,10 +176,7 @@ class FluidNode(unittest.TestCase):
         # The node path of boundary profiles (set at each step's time): the cavity's lid as
         # the expressions "1", "0", "0" repeats the constant lid's run bit for bit, and a lid
         # that speeds up with t does not.
-        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
-            case = yaml.safe_load(f)
-        case["time"] = {"dt": 0.02, "steps": 20}
-        case["nodes"]["fluid"]["output"]["vtk_every"] = 0
+        case = cavity_case(dt=0.02, steps=20, vtk_every=0)
         tmp = h.workdir("fluid-profile")
         runs = {}
         with h.Netns() as ns:
@@ -197,10 +197,7 @@ class FluidNode(unittest.TestCase):
         # Each point's value is the mean of the block's cells around it (issue 19: the VTK
         # series had cell values only): on the 32 x 32 cavity an interior point of the
         # one-cell-thick grid is the mean of its four cells, a corner point its one cell's.
-        with open(os.path.join(h.ROOT, "cases", "cavity.yaml")) as f:
-            case = yaml.safe_load(f)
-        case["time"] = {"dt": 0.02, "steps": 5}
-        case["nodes"]["fluid"]["output"]["vtk_every"] = 5
+        case = cavity_case(dt=0.02, steps=5, vtk_every=5)
         tmp = h.workdir("fluid-vtk-points")
         out = os.path.join(tmp, "run")
         with h.Netns() as ns:
