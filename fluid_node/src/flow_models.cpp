@@ -104,7 +104,7 @@ FlowSettings read_flow_settings(const CaseNode& section, std::map<std::string, P
   const CaseNode f = section.optional_child("flow");
   f.reject_unknown_keys({"model", "density", "viscosity", "algorithm", "correctors", "outer_iterations", "outer_tolerance",
                          "relax_velocity", "relax_pressure", "consistent", "convection", "interpolation", "time_scheme", "gcl",
-                         "non_orthogonal_correctors", "momentum_solver", "pressure_solver", "pressure_method", "threads"});
+                         "non_orthogonal_correctors", "wall_pressure", "momentum_solver", "pressure_solver", "pressure_method", "threads"});
   s.density = f.get_double("density", s.density);
   s.viscosity = f.get_double("viscosity", s.viscosity);
   if (!(s.density > 0)) f.fail("density", "must be positive");
@@ -125,7 +125,10 @@ FlowSettings read_flow_settings(const CaseNode& section, std::map<std::string, P
                         ? Interpolation::RhieChow
                         : Interpolation::TimeStepIndependent;
   read_time_scheme(f, s.gcl);  // the incompressible solver's BDF2 follows its GCL's order
-  s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", 0));
+  // Unless given, from the grid's worst non-orthogonality (the solver's rule; the log says).
+  s.non_orthogonal_correctors = static_cast<int>(f.get_int("non_orthogonal_correctors", -1));
+  if (f.has("non_orthogonal_correctors") && s.non_orthogonal_correctors < 0) f.fail("non_orthogonal_correctors", "must not be negative");
+  s.wall_pressure = f.get_choice("wall_pressure", {"tangential", "cell"}, "tangential") == "cell" ? WallPressure::Cell : WallPressure::Tangential;
   s.momentum_solver = solver_control(f, "momentum_solver", s.momentum_solver);
   s.pressure_solver = solver_control(f, "pressure_solver", s.pressure_solver);
   s.threads = at_least_one(f, "threads", 1);
@@ -158,10 +161,6 @@ void for_profiled_patches(const FvMesh& m, const std::map<std::string, Profile>&
   }
 }
 
-// Non-orthogonality [degrees] from which a run without non-orthogonal correctors is told
-// about them when it diverges.
-constexpr double kSkewedGrid = 30.0;
-
 class IncompressibleModel final : public FlowModel {
  public:
   IncompressibleModel(const CaseNode& n, const grid::Grid& grid, FreeStream& fs) {
@@ -179,13 +178,19 @@ class IncompressibleModel final : public FlowModel {
     free_stream_pressure_ = n.get_double("free_stream_pressure", 0.0);
     density_ = settings.density;
     piso_ = settings.algorithm == Algorithm::Piso;
-    describe_ = piso_ ? fmt::format("incompressible, PISO with {} correctors", settings.piso_correctors)
-                      : fmt::format("incompressible, SIMPLE with up to {} outer iterations a step", settings.outer_iterations);
+    const bool chosen = settings.non_orthogonal_correctors < 0;
     try {
       flow_ = std::make_unique<FlowSolver>(grid, settings);
     } catch (const std::exception& e) {
       throw ConfigError(fmt::format("{}: {}: {}", n.file(), n.path(), e.what()));
     }
+    const int non_orthogonal = flow_->settings().non_orthogonal_correctors;
+    describe_ = fmt::format("incompressible, {}, {} non-orthogonal corrector{}{}",
+                            piso_ ? fmt::format("PISO with {} correctors", settings.piso_correctors)
+                                  : fmt::format("SIMPLE{} with up to {} outer iterations a step", settings.consistent ? "C" : "",
+                                                settings.outer_iterations),
+                            non_orthogonal, non_orthogonal == 1 ? "" : "s",
+                            chosen ? fmt::format(" (chosen from the grid's non-orthogonality: 1 from {:.0f} degrees on)", kSkewedGrid) : "");
     const CaseNode init = n.optional_child("initial");
     init.reject_unknown_keys({"velocity", "pressure", "steady_iterations", "steady_tolerance"});
     flow_->set_uniform(vector3_key(init, "velocity", fs.given ? fs.velocity() : Eigen::Vector3d::Zero()), init.get_double("pressure", 0.0));
@@ -258,16 +263,31 @@ class IncompressibleModel final : public FlowModel {
   }
   double reference_density() const override { return density_; }
   std::string divergence_hint() const override {
-    // Without non-orthogonal correctors the pressure correction leaves out the skew part of
-    // its face fluxes; on grids this skewed PISO then diverges whatever the time step
-    // (issue 19: a 47-degree grid, halving dt did not help, one corrector did).
-    std::size_t f = 0;
-    const double angle = flow_->mesh().worst_non_orthogonality(&f);
-    if (flow_->settings().non_orthogonal_correctors > 0 || angle < kSkewedGrid) return "";
-    return fmt::format("; the grid's worst non-orthogonality is {:.0f} degrees (the face of {}) and flow.non_orthogonal_correctors "
-                       "is 0: the pressure correction then leaves out the non-orthogonal part of the face fluxes, which a smaller "
-                       "time step does not cure — try flow.non_orthogonal_correctors: 1 (docs/fluid.md)",
-                       angle, flow_->mesh().describe_cell(static_cast<std::size_t>(flow_->mesh().owner[f])));
+    // The likely cause from the cell where the step went wrong: its faces' non-orthogonality
+    // against the settings that need near-orthogonal faces. Without non-orthogonal
+    // correctors the pressure correction leaves out the skew part of its face fluxes, and
+    // PISO then diverges whatever the time step (issue 19: a 47-degree grid, halving dt did
+    // not help, one corrector did); SIMPLE's pressure under-relaxation and SIMPLEC's
+    // relax_pressure 1 assume the correction's fluxes are nearly the whole ones.
+    const auto& s = flow_->settings();
+    const std::size_t c = flow_->divergence_cell();
+    const double angle = flow_->mesh().cell_non_orthogonality(c);
+    if (angle < kSkewedGrid) return "";
+    const std::string where = fmt::format("; where it diverged, in {}, the worst non-orthogonality is {:.0f} degrees",
+                                          flow_->mesh().describe_cell(c), angle);
+    if (s.non_orthogonal_correctors == 0)
+      return where + " and flow.non_orthogonal_correctors is 0: the pressure correction then leaves out the non-orthogonal part "
+                     "of the face fluxes, which a smaller time step does not cure — try flow.non_orthogonal_correctors: 1 "
+                     "(docs/fluid.md)";
+    // Measured on a lid-driven cavity skewed uniformly (docs/fluid.md, grid quality):
+    // SIMPLEC at 0.9/1 held 50 degrees, at 0.7/0.5 60 degrees, where SIMPLE at 0.7/0.3 stalled.
+    if (!piso_ && (!s.consistent || s.relax_velocity > 0.7 || s.relax_pressure > 0.5))
+      return where + fmt::format(": SIMPLE{} with relax_velocity {:g} and relax_pressure {:g} is fragile on faces this skewed — try "
+                                 "{}flow.relax_velocity 0.7 and flow.relax_pressure 0.5 (docs/fluid.md, grid quality)",
+                                 s.consistent ? "C" : "", s.relax_velocity, s.relax_pressure, s.consistent ? "" : "flow.consistent: true, ");
+    return where + fmt::format(" with {} non-orthogonal corrector{}: a smaller time step{}", s.non_orthogonal_correctors,
+                               s.non_orthogonal_correctors == 1 ? "" : "s",
+                               s.non_orthogonal_correctors < 2 ? ", or flow.non_orthogonal_correctors: 2," : "") + " may help";
   }
   std::vector<std::uint8_t> save_state() const override { return flow_->save_state(); }
   void restore_state(const std::vector<std::uint8_t>& state) override { flow_->restore_state(state); }

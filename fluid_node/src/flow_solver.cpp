@@ -24,11 +24,16 @@ void check_finite(double residual, const char* where) {
 
 }  // namespace
 
+int non_orthogonal_correctors_for(double worst_degrees) { return worst_degrees >= kSkewedGrid ? 1 : 0; }
+
 FlowSolver::FlowSolver(const grid::Grid& grid, FlowSettings settings)
     : mesh_(grid), settings_(std::move(settings)), motion_(mesh_, settings_.gcl) {
   if (!(settings_.density > 0 && settings_.viscosity > 0)) throw std::runtime_error("flow solver: density and viscosity must be positive");
   if (settings_.threads < 1) throw std::runtime_error("flow solver: threads must be at least 1");
   omp_set_num_threads(settings_.threads);
+  if (settings_.non_orthogonal_correctors < -1) throw std::runtime_error("flow solver: non_orthogonal_correctors must be -1 (from the grid) or more");
+  if (settings_.non_orthogonal_correctors == -1)
+    settings_.non_orthogonal_correctors = non_orthogonal_correctors_for(mesh_.worst_non_orthogonality());
   const std::size_t N = mesh_.cells(), F = mesh_.faces(), B = mesh_.boundary_faces();
   for (int c = 0; c < 3; ++c) {
     u_[c].assign(N, 0.0);
@@ -61,6 +66,17 @@ FlowSolver::FlowSolver(const grid::Grid& grid, FlowSettings settings)
                      [&](const Patch& p) { return p.name == name || name == grid::boundary_name(p.kind); }))
       throw std::runtime_error(fmt::format("flow solver: no patch named '{}' (nor of that kind) in the grid", name));
   update_boundary_values();
+}
+
+std::size_t FlowSolver::divergence_cell() const {
+  std::size_t fastest = 0;
+  double top = -1;
+  for (std::size_t c = 0; c < mesh_.cells(); ++c) {
+    const double speed = velocity(c).norm();
+    if (!std::isfinite(speed) || !std::isfinite(p_[c])) return c;
+    if (speed > top) top = speed, fastest = c;
+  }
+  return fastest;
 }
 
 void FlowSolver::set_uniform(const Eigen::Vector3d& v, double p) {
@@ -481,18 +497,24 @@ double FlowSolver::correct_pressure(double dt, bool relax, int& linear_iteration
       rowsum[static_cast<std::size_t>(mesh_.neighbour[f])] += A_.lower[f];
     }
     for (std::size_t c = 0; c < N; ++c) work_.rA[c] = mesh_.volume[c] / (A_.diag[c] + rowsum[c]);
+    auto& gp0 = work_.gradient;
+    gradient(p_, pb_, gp0);
     for (std::size_t f = 0; f < F; ++f) {
       const auto o = static_cast<std::size_t>(mesh_.owner[f]), n = static_cast<std::size_t>(mesh_.neighbour[f]);
       const double w = mesh_.weight[f];
       work_.rAf[f] = tsi ? (w * mesh_.volume[o] + (1 - w) * mesh_.volume[n]) /
                                (w * (A_.diag[o] + rowsum[o]) + (1 - w) * (A_.diag[n] + rowsum[n]))
                          : w * rA[o] + (1 - w) * rA[n];
+      // The whole face gradient, orthogonal and non-orthogonal parts as the pressure
+      // equation splits them: with the orthogonal part alone the converged flux kept
+      // (V/a_P - V/(a_P - sum a_nb)) times the skew part of grad p, and SIMPLEC diverged on
+      // a 45-degree grid whatever the corrector count (issue 19).
       const Eigen::Vector3d& S = mesh_.area[f];
-      const double k = S.squaredNorm() / S.dot(mesh_.delta[f]);
-      phi[f] += (rAf[f] - rAUf[f]) * k * (p_[n] - p_[o]);
+      const Eigen::Vector3d& d = mesh_.delta[f];
+      const double k = S.squaredNorm() / S.dot(d);
+      const Eigen::Vector3d cross = S - k * d;
+      phi[f] += (rAf[f] - rAUf[f]) * (k * (p_[n] - p_[o]) + cross.dot(w * gp0[o] + (1 - w) * gp0[n]));
     }
-    auto& gp0 = work_.gradient;
-    gradient(p_, pb_, gp0);
     for (int c = 0; c < 3; ++c)
       for (std::size_t i = 0; i < N; ++i) hbya_[c][i] -= (rAU_[i] - rA[i]) * gp0[i](c);
   }
@@ -686,9 +708,35 @@ StepStats FlowSolver::solve_steady(int max_iterations, double tolerance, const s
   return s;
 }
 
+std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
+  const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
+  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
+  std::vector<double> out(pb_.begin() + static_cast<std::ptrdiff_t>(it->start), pb_.begin() + static_cast<std::ptrdiff_t>(it->start + it->size));
+  const bool wall = it->kind == Boundary::Wall || it->kind == Boundary::Lid;
+  if (!wall || settings_.wall_pressure == WallPressure::Cell) return out;
+  // p_w = p_P + grad p_P . (d - (d . n) n), d from the cell centre to the face centre, n
+  // the wall normal; clamped to the range of p over the cell and its neighbours.
+  std::vector<Eigen::Vector3d> g;
+  gradient(p_, pb_, g);
+  for (std::size_t f = it->start; f < it->start + it->size; ++f) {
+    const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
+    const Eigen::Vector3d n = mesh_.boundary_area[f].normalized();
+    Eigen::Vector3d d = mesh_.boundary_centre[f] - mesh_.centre[P];
+    d -= d.dot(n) * n;
+    double lo = p_[P], hi = p_[P];
+    const auto range = [&](std::size_t k) {
+      for (const int c : {mesh_.owner[k], mesh_.neighbour[k]}) lo = std::min(lo, p_[static_cast<std::size_t>(c)]), hi = std::max(hi, p_[static_cast<std::size_t>(c)]);
+    };
+    mesh_.cell_faces.for_faces(P, range, range);
+    out[f - it->start] = std::clamp(p_[P] + g[P].dot(d), lo, hi);
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3d> FlowSolver::face_forces(const std::string& name) const {
   const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
   if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
+  const std::vector<double> p = patch_pressure(name);
   std::vector<Eigen::Vector3d> out;
   for (std::size_t f = it->start; f < it->start + it->size; ++f) {
     const auto P = static_cast<std::size_t>(mesh_.boundary_owner[f]);
@@ -696,7 +744,7 @@ std::vector<Eigen::Vector3d> FlowSolver::face_forces(const std::string& name) co
     const double dn = (mesh_.boundary_centre[f] - mesh_.centre[P]).dot(S) / S.norm();
     const Eigen::Vector3d du = velocity(P) - Eigen::Vector3d(ub_[0][f], ub_[1][f], ub_[2][f]);
     const Eigen::Vector3d tangential = du - du.dot(S.normalized()) * S.normalized();
-    out.push_back(pb_[f] * S + settings_.viscosity * tangential / dn * S.norm());  // pressure, and the shear dragging the wall
+    out.push_back(p[f - it->start] * S + settings_.viscosity * tangential / dn * S.norm());  // pressure, and the shear dragging the wall
   }
   return out;
 }
@@ -720,11 +768,6 @@ double FlowSolver::diffusion_number(double dt) const {
   return d;
 }
 
-std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
-  const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
-  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
-  return {pb_.begin() + static_cast<std::ptrdiff_t>(it->start), pb_.begin() + static_cast<std::ptrdiff_t>(it->start + it->size)};
-}
 
 
 std::vector<std::uint8_t> FlowSolver::save_state() const {

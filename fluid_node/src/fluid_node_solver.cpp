@@ -82,18 +82,25 @@ FluidNodeSolver::FluidNodeSolver(const CaseNode& n, const std::string& instance,
   moment_axis_ = vector3_key(ref, "moment_axis", moment_axis_).normalized();
   for (const auto& p : flow_->mesh().patches)
     if (p.kind == grid::Boundary::Wall || p.kind == grid::Boundary::Lid) walls_.push_back(&p);
-  // Which walls a force belongs to: by name, so that a channel's walls need not count as the body's.
+  // Which walls a force belongs to: by name, so that a channel's walls need not count as the
+  // body's; a name ending in * stands for every wall patch it begins ("cylinder-*").
   auto wall_set = [&](const CaseNode& where, const std::string& key, const std::vector<std::string>& names) {
     std::vector<const Patch*> set;
     for (const auto& name : names) {
-      const auto it = std::find_if(walls_.begin(), walls_.end(), [&](const Patch* w) { return w->name == name; });
-      if (it == walls_.end()) {
+      const bool prefix = !name.empty() && name.back() == '*';
+      const std::string stem = prefix ? name.substr(0, name.size() - 1) : name;
+      std::vector<const Patch*> matched;
+      for (const auto* w : walls_)
+        if (prefix ? w->name.rfind(stem, 0) == 0 : w->name == name) matched.push_back(w);
+      if (matched.empty()) {
         std::string all;
         for (const auto* w : walls_) all += (all.empty() ? "" : ", ") + w->name;
-        where.fail(key, fmt::format("'{}' is not a wall patch of this grid (its walls: {})", name, all));
+        where.fail(key, fmt::format("'{}' {} wall patch of this grid (its walls: {})", name, prefix ? "matches no" : "is not a", all));
       }
-      if (std::find(set.begin(), set.end(), *it) != set.end()) where.fail(key, fmt::format("'{}' is named twice", name));
-      set.push_back(*it);
+      for (const auto* w : matched) {
+        if (std::find(set.begin(), set.end(), w) != set.end()) where.fail(key, fmt::format("'{}' is named twice", w->name));
+        set.push_back(w);
+      }
     }
     if (set.empty()) where.fail(key, "name at least one wall patch");
     return set;

@@ -210,11 +210,22 @@ std::string FvMesh::describe_cell(std::size_t c) const {
                      local / static_cast<std::size_t>(d[0] * d[1]) + 1);
 }
 
+double FvMesh::non_orthogonality(std::size_t f) const {
+  const double c = std::clamp(area[f].dot(delta[f]) / (area[f].norm() * delta[f].norm()), -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+double FvMesh::cell_non_orthogonality(std::size_t cell) const {
+  double worst = 0;
+  const auto one = [&](std::size_t f) { worst = std::max(worst, non_orthogonality(f)); };
+  cell_faces.for_faces(cell, one, one);
+  return worst;
+}
+
 double FvMesh::worst_non_orthogonality(std::size_t* face) const {
   double worst = 0;
   for (std::size_t f = 0; f < owner.size(); ++f) {
-    const double c = std::clamp(area[f].dot(delta[f]) / (area[f].norm() * delta[f].norm()), -1.0, 1.0);
-    const double angle = std::acos(c) * 180.0 / M_PI;
+    const double angle = non_orthogonality(f);
     if (angle > worst) {
       worst = angle;
       if (face) *face = f;

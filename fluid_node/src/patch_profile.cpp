@@ -76,7 +76,7 @@ PatchProfile PatchProfile::read(const CaseNode& patch, const std::string& key, i
     return constant(v);
   }
   const CaseNode n = patch.child(key);
-  n.reject_unknown_keys({"expression", "along", "table", "file"});
+  n.reject_unknown_keys({"expression", "along", "table", "file", "faces"});
   PatchProfile p;
   p.components_ = components;
   p.where_ = fmt::format("{}: {}", patch.file(), patch.key_path(key));
@@ -97,6 +97,21 @@ PatchProfile PatchProfile::read(const CaseNode& patch, const std::string& key, i
     } catch (const mu::Parser::exception_type& ex) {
       n.fail("expression", fmt::format("'{}': {} (the variables are x, y, z, t and the constant pi)", ex.GetExpr(), ex.GetMsg()));
     }
+    return p;
+  }
+  if (n.has("faces")) {
+    if (n.has("table") || n.has("file") || n.has("along")) n.fail("faces", "give values per face or a table, not both");
+    p.kind_ = Kind::Faces;
+    const std::string path = n.resolve_path(n.get_string("faces"));
+    const auto rows = read_csv_rows(n, "faces", path);
+    if (rows.empty()) n.fail("faces", fmt::format("'{}' has no rows", path));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (static_cast<int>(rows[i].size()) != components + 3)
+        n.fail("faces", fmt::format("{} row {} has {} numbers: x, y, z and {} value(s) expected", path, i + 1, rows[i].size(), components));
+      p.positions_.emplace_back(rows[i][0], rows[i][1], rows[i][2]);
+      p.rows_.emplace_back(rows[i].begin() + 3, rows[i].end());
+    }
+    p.where_ = fmt::format("{}: {} ({})", patch.file(), patch.key_path(key), path);
     return p;
   }
   p.kind_ = Kind::Table;
@@ -153,6 +168,27 @@ std::vector<double> PatchProfile::evaluate(const std::vector<Eigen::Vector3d>& p
                                                  e.x, e.y, e.z, t));
           out[i * C + c] = v;
         }
+      }
+      break;
+    }
+    case Kind::Faces: {
+      // The nearest row to each face centre, which must be at it: within 1e-6 of the extent
+      // of the rows and faces together (a file for another grid or patch is an error).
+      Eigen::AlignedBox3d box;
+      for (const auto& x : positions_) box.extend(x);
+      for (const auto& x : points) box.extend(x);
+      const double tolerance = 1e-6 * std::max(box.diagonal().norm(), 1e-6);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        std::size_t best = 0;
+        double d2 = INFINITY;
+        for (std::size_t r = 0; r < positions_.size(); ++r) {
+          const double e = (positions_[r] - points[i]).squaredNorm();
+          if (e < d2) d2 = e, best = r;
+        }
+        if (std::sqrt(d2) > tolerance)
+          throw std::runtime_error(fmt::format("{}: no row at face {} (centre ({:.9g}, {:.9g}, {:.9g})); the nearest, row {}, is {:.3g} away",
+                                               where_, i + 1, points[i].x(), points[i].y(), points[i].z(), best + 1, std::sqrt(d2)));
+        std::copy(rows_[best].begin(), rows_[best].end(), out.begin() + static_cast<std::ptrdiff_t>(i * C));
       }
       break;
     }

@@ -125,6 +125,42 @@ TEST(PatchProfiles, ParabolicInflowGivesPlanePoiseuilleFlow) {
   EXPECT_GT(difference, 0.0);
 }
 
+TEST(PatchProfiles, ValuesPerFaceFromAFileRunAsTheExpressionTheyWereWrittenFrom) {
+  // The parabola at the inlet's 20 face centres (x = 0, z = 0.05), one row each, in an
+  // order of their own: the same flow as the expression (to round-off: the file's y is
+  // (j + 1/2) / 20, the expression sees the computed face centre). A file whose rows
+  // are not at the faces (another grid) is refused naming the face.
+  const std::string dir = ::testing::TempDir();
+  const std::string good = dir + "/partita_inlet_faces.csv", bad = dir + "/partita_inlet_other.csv";
+  {
+    std::FILE* f = std::fopen(good.c_str(), "w");
+    std::FILE* g = std::fopen(bad.c_str(), "w");
+    std::fprintf(f, "x,y,z,u,v,w\n");
+    for (int j = 19; j >= 0; --j) {
+      const double y = (j + 0.5) / 20;
+      std::fprintf(f, "0,%.17g,0.05,%.17g,0,0\n", y, 6 * y * (1 - y));
+      std::fprintf(g, "0,%.17g,0.05,1,0,0\n", (j + 0.25) / 20);
+    }
+    std::fclose(f);
+    std::fclose(g);
+  }
+  const Channel e = poiseuille("{expression: [\"6*y*(1-y)\", \"0\", \"0\"]}");
+  const Channel c = poiseuille("{faces: " + good + "}");
+  ASSERT_EQ(c.u.size(), e.u.size());
+  double du = 0, dp = 0;
+  for (std::size_t i = 0; i < c.u.size(); ++i) du = std::max(du, std::abs(c.u[i] - e.u[i])), dp = std::max(dp, std::abs(c.p[i] - e.p[i]));
+  EXPECT_LT(du, 1e-10);  // input round-off carried through 3000 SIMPLE iterations
+  EXPECT_LT(dp, 1e-9);
+  try {
+    poiseuille("{faces: " + bad + "}");
+    ADD_FAILURE() << "a file for other faces was accepted";
+  } catch (const std::exception& ex) {
+    const std::string what = ex.what();
+    EXPECT_NE(what.find("nodes.fluid.patches.inlet.velocity"), std::string::npos) << what;
+    EXPECT_NE(what.find("no row at face 1 (centre (0, 0.025, 0.05))"), std::string::npos) << what;
+  }
+}
+
 TEST(PatchProfiles, ExpressionsSeeTimeAndTablesInterpolate) {
   const YAML::Node node = YAML::Load(
       "{a: {velocity: {expression: [\"sin(2*pi*t)*y\", \"x+z\", \"0\"]}}, "
@@ -147,6 +183,8 @@ TEST(PatchProfiles, BadProfilesNameTheKey) {
       {"{table: [[0, 1, 0, 0], [1, 2, 0, 0]]}", "give the coordinate the table runs along"},
       {"{along: y, table: [[0, 1, 0], [1, 2, 0]]}", "row 1 has 3 numbers"},
       {"{along: y, file: missing.csv}", "cannot read"},
+      {"{faces: missing.csv}", "cannot read"},
+      {"{faces: missing.csv, along: y}", "give values per face or a table, not both"},
       {"[1, 0]", "needs 3 values"}};
   for (const auto& [text, message] : bad) {
     const CaseNode n("case.yaml", "nodes.fluid.patches.inlet", YAML::Load("{velocity: " + text + "}"));

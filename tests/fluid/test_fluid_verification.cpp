@@ -73,7 +73,8 @@ TEST(Cavity, Re100SteadyMatchesGhiaAndConvergesWithRefinement) {
 }
 
 // Plane Poiseuille flow: fully developed u = 6 U y (1 - y) / H^2 far from the inlet.
-double poiseuille_error(double skew, int blocks, int ny) {
+// `consistent`: SIMPLEC at 0.9 / 1 and the non-orthogonal correctors left to the grid.
+double poiseuille_error(double skew, int blocks, int ny, bool consistent = false, std::vector<double>* u = nullptr) {
   grid::BoxSpec box;
   box.points = {6 * ny + 1, ny + 1, 2};
   box.lengths = {6.0, 1.0, 0.1};
@@ -86,10 +87,17 @@ double poiseuille_error(double skew, int blocks, int ny) {
   s.relax_velocity = 0.7;
   s.relax_pressure = 0.3;
   s.non_orthogonal_correctors = 1;
+  if (consistent) s = simplec(s), s.non_orthogonal_correctors = -1;
   s.patches["in"] = {Eigen::Vector3d(1, 0, 0), 0.0};
   const auto grid = grid::box_grid(box);
   FlowSolver f(grid, s);
+  if (consistent) {
+    EXPECT_EQ(f.settings().non_orthogonal_correctors, skew >= kSkewedGrid ? 1 : 0);
+  }
   const auto st = f.solve_steady(4000, 1e-7);
+  if (u)  // up to one height before the outlet, whose face fluxes depend on the relaxation (docs/fluid.md)
+    for (std::size_t c = 0; c < f.mesh().cells(); ++c)
+      if (f.mesh().centre[c].x() - f.mesh().centre[c].y() * std::tan(skew * M_PI / 180.0) < 5.0) u->push_back(f.velocity(c).x());
   EXPECT_TRUE(st.converged) << "skew " << skew << " blocks " << blocks << ": " << st.iterations << " iterations";
   const auto& m = f.mesh();
   const double shear = std::tan(skew * M_PI / 180.0);
@@ -112,6 +120,67 @@ TEST(Poiseuille, ParabolicProfileOnASkewedGridAndAcrossABlockInterface) {
   EXPECT_LT(skewed, 1e-3);
   EXPECT_LT(std::abs(skewed - straight), 2e-4);
   EXPECT_NEAR(two_blocks, skewed, 1e-9);  // the interface costs nothing
+}
+
+TEST(Poiseuille, SimplecOnAGridSkewed45DegreesConvergesToTheExactProfileAndToSimplesSolution) {
+  // SIMPLEC at 0.9 / 1 diverged on skewed grids whatever the corrector count until its
+  // face flux took the skew part of grad p too (issue 19). At 45 degrees it converges to
+  // the exact profile (SIMPLE at 0.7 / 0.3 does not settle there: docs/fluid.md, grid
+  // quality); at 30 degrees, where both converge, they give one field: SIMPLEC solves the
+  // same discrete equations (but for the outlet cells, whose boundary flux is not
+  // interpolated independently of the relaxation factors: 3.5e-4 there, 3e-6 elsewhere).
+  const double e45 = poiseuille_error(45.0, 1, 20, true);
+  std::vector<double> simple, consistent;
+  const double e_simple = poiseuille_error(30.0, 1, 20, false, &simple), e_simplec = poiseuille_error(30.0, 1, 20, true, &consistent);
+  double gap = 0;
+  for (std::size_t c = 0; c < simple.size(); ++c) gap = std::max(gap, std::abs(simple[c] - consistent[c]));
+  std::printf("Poiseuille, 20 cells across, largest error / u_max: SIMPLEC skewed 45 deg %.5f; skewed 30 deg SIMPLE %.5f, SIMPLEC "
+              "%.5f, largest |u_SIMPLE - u_SIMPLEC| %.2e\n",
+              e45, e_simple, e_simplec, gap);
+  EXPECT_LT(e45, 4e-3);
+  EXPECT_LT(e_simplec, 4e-3);
+  EXPECT_LT(gap, 2e-5);
+}
+
+TEST(Poiseuille, WallPressureCarriedAlongTheWallIsTheExactLinearPressure) {
+  // Developed plane Poiseuille flow has dp/dx = -12 mu U / H^2 across the whole height, so
+  // the exact wall pressure at a face centre is the wall cell's plus dp/dx times their x
+  // distance. On a grid skewed 30 degrees the wall cell's centre sits y_P tan 30 downstream
+  // of its face: the cell's own value misses by that, the one carried along the wall does
+  // not. (Carried the whole way, through the wall-normal part of a gradient whose wall face
+  // holds the cell's value, it missed by 6.5e-3, a third of the offset: not offered.)
+  grid::BoxSpec box;
+  const int ny = 20;
+  box.points = {6 * ny + 1, ny + 1, 2};
+  box.lengths = {6.0, 1.0, 0.1};
+  box.skew_degrees = 30.0;
+  box.faces = {{{Boundary::Inlet, "in"}, {Boundary::Outlet, "out"}, {Boundary::Wall, "bottom"}, {Boundary::Wall, "top"},
+                {Boundary::Symmetry, ""}, {Boundary::Symmetry, ""}}};
+  std::map<WallPressure, double> worst;
+  for (const WallPressure w : {WallPressure::Cell, WallPressure::Tangential}) {
+    FlowSettings s;
+    s.viscosity = 0.1;
+    s.non_orthogonal_correctors = -1;
+    s.wall_pressure = w;
+    s.patches["in"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+    FlowSolver f(grid::box_grid(box), s);
+    ASSERT_TRUE(f.solve_steady(4000, 1e-8).converged);
+    const double dpdx = -12 * s.viscosity * 1.0 / 1.0;
+    const auto& m = f.mesh();
+    const auto p = f.patch_pressure("bottom");
+    const auto patch = *std::find_if(m.patches.begin(), m.patches.end(), [](const Patch& q) { return q.name == "bottom"; });
+    for (std::size_t k = 0; k < patch.size; ++k) {
+      const std::size_t face = patch.start + k, P = static_cast<std::size_t>(m.boundary_owner[face]);
+      if (m.boundary_centre[face].x() < 2.0 || m.boundary_centre[face].x() > 4.0) continue;  // developed, away from the outlet
+      const double exact = f.pressure(P) + dpdx * (m.boundary_centre[face].x() - m.centre[P].x());
+      worst[w] = std::max(worst[w], std::abs(p[k] - exact));
+    }
+  }
+  const double offset = 12 * 0.1 * 0.5 / ny * std::tan(M_PI / 6);  // |dp/dx| y_P tan 30
+  std::printf("wall pressure against the exact one, largest error: cell %.2e (|dp/dx| y_P tan 30 = %.2e), tangential %.2e\n",
+              worst[WallPressure::Cell], offset, worst[WallPressure::Tangential]);
+  EXPECT_NEAR(worst[WallPressure::Cell], offset, 0.05 * offset);
+  EXPECT_LT(worst[WallPressure::Tangential], 0.02 * offset);
 }
 
 // The 2-D Taylor-Green vortex on a doubly periodic box (one cell thick, symmetry in z):

@@ -141,18 +141,30 @@ class FluidNode(unittest.TestCase):
         rows = h.read_csv(os.path.join(out, "monitors.csv"))
         self.assertEqual(len(rows), 1)  # the initial state only: nothing published from the failed step
         self.assertNotIn("non_orthogonal_correctors", text)  # an orthogonal grid: the time step it is
-        # The same on the cavity skewed 45 degrees: the message also points at the
-        # non-orthogonal correctors (issue 19: PISO diverged on a 47-degree grid whatever
-        # the time step), and the log gives the grid's worst non-orthogonality.
+        # The same on the cavity skewed 45 degrees with no non-orthogonal correctors: the
+        # message also names the cell where it diverged, its non-orthogonality, and the
+        # correctors (issue 19: PISO diverged on a 47-degree grid whatever the time step).
         case["nodes"]["fluid"]["grid"]["skew"] = 45.0
+        case["nodes"]["fluid"]["flow"]["non_orthogonal_correctors"] = 0
         with h.Netns() as ns:
             r = h.run(h.write_case(tmp, case), out, ns=ns)
         self.assertNotEqual(r.returncode, 0)
         text = r.stdout + r.stderr
-        self.assertRegex(text, r"exceeds courant_stop 10.*worst non-orthogonality is 45 degrees .*"
-                               r"try flow.non_orthogonal_correctors: 1")
+        self.assertRegex(text, r"exceeds courant_stop 10.*where it diverged, in block 1 cell \(\d+, \d+, 1\), the worst "
+                               r"non-orthogonality is 45 degrees .*try flow.non_orthogonal_correctors: 1")
         with open(os.path.join(out, "logs", "fluid.log")) as f:
-            self.assertRegex(f.read(), r"worst non-orthogonality 45\.0 degrees \(the face of block 1 cell")
+            self.assertRegex(f.read(), r"0 non-orthogonal correctors; worst non-orthogonality 45\.0 degrees \(the face of block 1 cell")
+        # Left to the grid, the correctors are 1 on it (the log says why); this step is too
+        # large for any, and the message says so.
+        del case["nodes"]["fluid"]["flow"]["non_orthogonal_correctors"]
+        with h.Netns() as ns:
+            r = h.run(h.write_case(tmp, case), out, ns=ns)
+        self.assertNotEqual(r.returncode, 0)
+        text = r.stdout + r.stderr
+        self.assertRegex(text, r"exceeds courant_stop 10.*reduce time.dt.*worst non-orthogonality is 45 degrees with 1 "
+                               r"non-orthogonal corrector: a smaller time step, or flow.non_orthogonal_correctors: 2, may help")
+        with open(os.path.join(out, "logs", "fluid.log")) as f:
+            self.assertRegex(f.read(), r"1 non-orthogonal corrector \(chosen from the grid's non-orthogonality: 1 from 30 degrees on\)")
 
     def test_a_long_steady_start_outlasts_the_step_timeout_and_shows_progress(self):
         # initial.steady_iterations runs inside step 0, longer than run.step_timeout (1 s):

@@ -31,6 +31,11 @@ namespace partita::fluid {
 
 enum class Algorithm { Simple, Piso };
 enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle
+// The pressure on a wall face for forces and published pressures: the wall cell's own
+// (OpenFOAM's zero-gradient wall), or carried along the wall to the face centre by the
+// cell gradient, bounded by the cell's neighbours (zero normal gradient, as at the
+// compressible model's no-slip walls).
+enum class WallPressure { Cell, Tangential };
 
 // Boundary data of one patch: the velocity of a lid, inlet or far field, the pressure of
 // an outlet or far field. Walls move with the grid.
@@ -50,7 +55,8 @@ struct FlowSettings {
   Convection convection = Convection::VanLeer;
   Interpolation interpolation = Interpolation::TimeStepIndependent;
   Gcl gcl = Gcl::FirstOrderImplicit;
-  int non_orthogonal_correctors = 0;   // extra pressure solves per corrector
+  int non_orthogonal_correctors = 0;   // extra pressure solves per corrector; -1: from the grid (below)
+  WallPressure wall_pressure = WallPressure::Tangential;
   SolverControl momentum_solver{1e-12, 0.01, 200};
   PressureSolver pressure_method = PressureSolver::Multigrid;
   int threads = 1;  // OpenMP threads of the linear solvers, the momentum assembly and the cell and face loops; results do not depend on it
@@ -59,6 +65,13 @@ struct FlowSettings {
   // without an entry of its own.
   std::map<std::string, PatchValue> patches;
 };
+
+// Non-orthogonal correctors for a grid whose worst face is `worst_degrees` off
+// orthogonal: 0 below kSkewedGrid, 1 from it on. Without them the pressure correction
+// leaves out the skew part of its face fluxes, and PISO diverged on a 47-degree grid
+// whatever the time step while one corrector cured it (issue 19).
+constexpr double kSkewedGrid = 30.0;
+int non_orthogonal_correctors_for(double worst_degrees);
 
 struct StepStats {
   int iterations = 0;                    // SIMPLE outer iterations, or 1 for PISO
@@ -101,8 +114,12 @@ class FlowSolver {
   double diffusion_number(double dt) const;
   // Largest cell Courant number 0.5 dt sum_f |F_f| / J of the current fluxes.
   double courant_number(double dt, std::size_t* where = nullptr) const { return courant(dt, where); }
-  // Pressure at the faces of a patch, in face order.
+  // Pressure at the faces of a patch, in face order (at walls and lids: wall_pressure's).
   std::vector<double> patch_pressure(const std::string& patch) const;
+
+  // Where a diverged step went wrong: the first cell whose velocity or pressure is not
+  // finite, else the fastest one.
+  std::size_t divergence_cell() const;
 
   std::vector<std::uint8_t> save_state() const;
   void restore_state(const std::vector<std::uint8_t>& state);

@@ -39,6 +39,8 @@ class FvMesh {
   // The largest angle between an interior face's area vector and the line joining its
   // cells' centres [degrees] (OpenFOAM's non-orthogonality), and the face.
   double worst_non_orthogonality(std::size_t* face = nullptr) const;
+  double non_orthogonality(std::size_t face) const;       // of one interior face [degrees]
+  double cell_non_orthogonality(std::size_t cell) const;  // the worst of a cell's interior faces
 
   // Interior faces.
   std::vector<int> owner, neighbour;

@@ -2,7 +2,9 @@
 // A boundary value of the case file that may vary over a patch and in time: a constant
 // ([1, 0, 0]), expressions in x, y, z and t (one per component, muparser:
 // {expression: ["6*y*(1-y)", "0", "0"]}), or a table along one coordinate, linear between
-// its rows ({along: y, table: [[y, v1, ...], ...]} or {along: y, file: FILE.csv}).
+// its rows ({along: y, table: [[y, v1, ...], ...]} or {along: y, file: FILE.csv}), or
+// values per face from a file of rows x, y, z, v1, ... ({faces: FILE.csv}): each face
+// takes the row at its centre.
 #include <Eigen/Dense>
 
 #include <memory>
@@ -28,14 +30,15 @@ class PatchProfile {
   Eigen::Vector3d vector_at(const Eigen::Vector3d& point, double t) const;  // a 3-component profile at one point
 
  private:
-  enum class Kind { Constant, Expression, Table };
+  enum class Kind { Constant, Expression, Table, Faces };
   Kind kind_ = Kind::Constant;
   int components_ = 1;
   std::vector<double> constant_;
   std::vector<std::string> expressions_;
   int along_ = 0;                         // table: the coordinate (0 x, 1 y, 2 z)
   std::vector<double> at_;                // table: its coordinates, increasing
-  std::vector<std::vector<double>> rows_;  // table: the values at each
+  std::vector<std::vector<double>> rows_;  // table: the values at each; faces: likewise
+  std::vector<Eigen::Vector3d> positions_;  // faces: the rows' points
   bool time_dependent_ = false;
   std::string where_;  // "file: key" for errors at evaluation
 };
