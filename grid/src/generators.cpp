@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -212,6 +213,99 @@ Grid cylinder_o_grid(const CylinderSpec& s) {
   }
   attach_interfaces(g);
   check_generated(g, "cylinder");
+  return g;
+}
+
+Grid channel_cylinder_grid(const ChannelCylinderSpec& s) {
+  const double cx = s.centre[0], cy = s.centre[1], a = s.box;
+  if (!(s.radius > 0 && a > s.radius && s.depth > 0))
+    throw std::runtime_error("channel-cylinder grid: need 0 < radius < box (the square's half-width) and depth > 0");
+  if (!(cx - a > 0 && cy - a > 0 && cy + a < s.height && cx + a < s.length))
+    throw std::runtime_error(fmt::format("channel-cylinder grid: the square of half-width box {:g} about the centre ({:g}, {:g}) must lie "
+                                         "inside the {:g} x {:g} channel, clear of its walls and ends",
+                                         a, cx, cy, s.length, s.height));
+  if (s.quarter < 2 || s.radial < 2 || s.downstream < 2)
+    throw std::runtime_error("channel-cylinder grid: quarter, radial and downstream need at least 2 cells");
+  if (!(s.first_spacing > 0 && s.first_spacing * s.radial < a - s.radius))
+    throw std::runtime_error("channel-cylinder grid: first_spacing must be positive and radial x first_spacing below box - radius");
+  // Along each side of the square: the rays' ends, uniform in angle (-45 to 45 degrees);
+  // the H blocks' cells across the gaps at about the mid-side spacing a pi / (2 quarter).
+  std::vector<double> side(static_cast<std::size_t>(s.quarter) + 1);
+  for (int i = 0; i <= s.quarter; ++i) side[static_cast<std::size_t>(i)] = std::tan(M_PI / 4 * (2.0 * i / s.quarter - 1.0));  // in [-1, 1]
+  const double spacing = a * M_PI / (2.0 * s.quarter);
+  auto cells_across = [&](double gap) { return std::max(2, static_cast<int>(std::lround(gap / spacing))); };
+  auto uniform = [](double from, double to, int cells) {
+    std::vector<double> v;
+    for (int i = 0; i <= cells; ++i) v.push_back(from + (to - from) * i / cells);
+    return v;
+  };
+  std::vector<double> downstream = geometric_distribution(s.downstream + 1, spacing / (s.length - cx - a));
+  for (auto& x : downstream) x = cx + a + (s.length - cx - a) * x;
+  std::vector<double> mid_x, mid_y;
+  for (const double t : side) mid_x.push_back(cx + a * t), mid_y.push_back(cy + a * t);
+  const std::array<std::vector<double>, 3> xs = {uniform(0.0, cx - a, cells_across(cx - a)), mid_x, downstream};
+  const std::array<std::vector<double>, 3> ys = {uniform(0.0, cy - a, cells_across(cy - a)), mid_y,
+                                                 uniform(cy + a, s.height, cells_across(s.height - cy - a))};
+  const FaceCondition symmetry{Boundary::Symmetry, ""};
+  Grid g;
+  auto add_layers = [&](Block& b, const std::function<Eigen::Vector2d(int, int)>& xy) {
+    for (int k = 0; k < b.nk; ++k)
+      for (int j = 0; j < b.nj; ++j)
+        for (int i = 0; i < b.ni; ++i) {
+          const Eigen::Vector2d p = xy(i, j);
+          b.points.emplace_back(p.x(), p.y(), s.depth * k);
+        }
+    b.faces[4] = b.faces[5] = symmetry;
+  };
+  // The H blocks: columns upstream, beside and downstream of the square, rows below,
+  // beside and above it (not the square itself).
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) {
+      if (row == 1 && col == 1) continue;
+      const auto& x = xs[static_cast<std::size_t>(col)];
+      const auto& y = ys[static_cast<std::size_t>(row)];
+      Block b;
+      b.name = fmt::format("channel-{}-{}", col + 1, row + 1);
+      b.ni = static_cast<int>(x.size()), b.nj = static_cast<int>(y.size()), b.nk = 2;
+      add_layers(b, [&](int i, int j) { return Eigen::Vector2d(x[static_cast<std::size_t>(i)], y[static_cast<std::size_t>(j)]); });
+      if (col == 0) b.faces[0] = {Boundary::Inlet, ""};
+      if (col == 2) b.faces[1] = {Boundary::Outlet, ""};
+      if (row == 0) b.faces[2] = {Boundary::Wall, fmt::format("bottom-{}", col + 1)};
+      if (row == 2) b.faces[3] = {Boundary::Wall, fmt::format("top-{}", col + 1)};
+      g.blocks.push_back(std::move(b));
+    }
+  // The O: four blocks (east, north, west, south), i clockwise around (so that i, j, k is
+  // right-handed), j out along straight rays from the cylinder to the square, geometric
+  // from first_spacing on each ray.
+  for (int q = 0; q < 4; ++q) {
+    Block b;
+    b.name = fmt::format("cylinder-{}", q + 1);
+    b.ni = s.quarter + 1, b.nj = s.radial + 1, b.nk = 2;
+    const double start = M_PI / 4 + q * M_PI / 2;  // east: from 45 degrees clockwise to -45
+    std::vector<std::vector<double>> rays;
+    std::vector<Eigen::Vector2d> inner, outer;
+    for (int i = 0; i <= s.quarter; ++i) {
+      const double theta = start - M_PI / 2 * i / s.quarter;
+      const Eigen::Vector2d e(std::cos(theta), std::sin(theta));
+      inner.push_back(Eigen::Vector2d(cx, cy) + s.radius * e);
+      // The square's point on this ray; on the sides exactly the H blocks' points.
+      const double t = side[static_cast<std::size_t>(s.quarter - i)];
+      const Eigen::Vector2d out = q == 0 ? Eigen::Vector2d(cx + a, cy + a * t)
+                                  : q == 1 ? Eigen::Vector2d(cx - a * t, cy + a)
+                                  : q == 2 ? Eigen::Vector2d(cx - a, cy - a * t)
+                                           : Eigen::Vector2d(cx + a * t, cy - a);
+      outer.push_back(out);
+      rays.push_back(geometric_distribution(s.radial + 1, s.first_spacing / (out - inner.back()).norm()));
+    }
+    add_layers(b, [&](int i, int j) {
+      const auto ii = static_cast<std::size_t>(i);
+      return Eigen::Vector2d(inner[ii] + rays[ii][static_cast<std::size_t>(j)] * (outer[ii] - inner[ii]));
+    });
+    b.faces[2] = {Boundary::Wall, fmt::format("cylinder-{}", q + 1)};
+    g.blocks.push_back(std::move(b));
+  }
+  attach_interfaces(g);
+  check_generated(g, "channel-cylinder");
   return g;
 }
 
@@ -469,7 +563,7 @@ Grid grid_from_case(const CaseNode& n) {
       check_volumes(g);
       return g;
     }
-    const std::string kind = n.get_choice("generator", {"box", "nozzle", "cylinder", "wing", "airfoil"}, "box");
+    const std::string kind = n.get_choice("generator", {"box", "nozzle", "cylinder", "channel-cylinder", "wing", "airfoil"}, "box");
     if (kind == "box") {
       n.reject_unknown_keys({"generator", "origin", "lengths", "points", "clustering", "skew", "blocks", "faces"});
       BoxSpec s;
@@ -515,6 +609,22 @@ Grid grid_from_case(const CaseNode& n) {
       s.blocks = static_cast<int>(n.get_int("blocks", s.blocks));
       s.first_spacing = n.get_double("first_spacing", s.first_spacing);
       return cylinder_o_grid(s);
+    }
+    if (kind == "channel-cylinder") {
+      n.reject_unknown_keys({"generator", "length", "height", "depth", "radius", "box", "centre", "quarter", "radial", "downstream",
+                             "first_spacing"});
+      ChannelCylinderSpec s;
+      s.length = n.get_double("length", s.length);
+      s.height = n.get_double("height", s.height);
+      s.depth = n.get_double("depth", s.depth);
+      s.radius = n.get_double("radius", s.radius);
+      s.box = n.get_double("box", s.box);
+      s.centre = fixed_list<2>(n, "centre", s.centre);
+      s.quarter = static_cast<int>(n.get_int("quarter", s.quarter));
+      s.radial = static_cast<int>(n.get_int("radial", s.radial));
+      s.downstream = static_cast<int>(n.get_int("downstream", s.downstream));
+      s.first_spacing = n.get_double("first_spacing", s.first_spacing);
+      return channel_cylinder_grid(s);
     }
     auto read_section = [&](std::vector<double>& x, std::vector<double>& z) {
       if (!n.has("section")) return;

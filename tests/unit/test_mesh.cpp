@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include <yaml-cpp/yaml.h>
 
@@ -166,6 +167,33 @@ TEST(Grid, NacaFourDigitSectionHasTheSharpEdgedGeometry) {
 
 // The aerofoil grid: four blocks between two symmetry planes, the wall patches on the
 // section's ordinates, the far field at its radius, and every cell positive.
+TEST(Grid, ChannelCylinderGridFillsTheChannelAroundTheCylinder) {
+  // Schäfer & Turek's geometry: the cells' volumes sum to the channel's less the cylinder's
+  // polygon (4 x quarter sides on the circle), the wall points lie on the circle, all twelve
+  // blocks are joined point by point, and the faces are the documented patches.
+  const Grid g = grid_from_case(CaseNode("channel.yaml", "grid", YAML::Load("{generator: channel-cylinder, quarter: 8, radial: 6, downstream: 20}")));
+  ASSERT_EQ(g.blocks.size(), 12u);
+  double total = 0;
+  std::map<std::string, int> kinds;
+  for (const auto& b : g.blocks) {
+    for (int k = 0; k + 1 < b.nk; ++k)
+      for (int j = 0; j + 1 < b.nj; ++j)
+        for (int i = 0; i + 1 < b.ni; ++i) total += cell_volume(b, i, j, k);
+    for (int f = 0; f < kFaces; ++f) kinds[b.faces[static_cast<std::size_t>(f)].kind == Boundary::Wall ? b.faces[static_cast<std::size_t>(f)].patch
+                                                                                                         : boundary_name(b.faces[static_cast<std::size_t>(f)].kind)]++;
+    if (b.faces[2].kind == Boundary::Wall && b.faces[2].patch.rfind("cylinder-", 0) == 0)
+      for (int i = 0; i < b.ni; ++i) EXPECT_NEAR((b.at(i, 0, 0) - Eigen::Vector3d(0.2, 0.2, 0)).norm(), 0.05, 1e-15) << b.name;
+  }
+  const double polygon = 0.5 * 32 * 0.05 * 0.05 * std::sin(2 * M_PI / 32);
+  EXPECT_NEAR(total, (2.2 * 0.41 - polygon) * 0.1, 1e-12);
+  EXPECT_EQ(g.interfaces.size(), 16u);  // 8 among the H blocks, 4 between them and the O, 4 inside it
+  EXPECT_EQ(kinds["inlet"], 3);
+  EXPECT_EQ(kinds["outlet"], 3);
+  EXPECT_EQ(kinds["symmetry"], 24);
+  for (const char* wall : {"bottom-1", "bottom-2", "bottom-3", "top-1", "top-2", "top-3", "cylinder-1", "cylinder-4"}) EXPECT_EQ(kinds[wall], 1) << wall;
+  EXPECT_THROW(grid_from_case(CaseNode("channel.yaml", "grid", YAML::Load("{generator: channel-cylinder, box: 0.25}"))), ConfigError);
+}
+
 TEST(Grid, AirfoilGridLiesOnTheSectionBetweenSymmetryPlanes) {
   const Grid g = grid_from_case(CaseNode("airfoil.yaml", "grid", YAML::Load(
       "{generator: airfoil, chord: 2.0, depth: 0.05, section: {naca: '0012'}, chord_points: 33, near_points: 9, far_points: 5, "

@@ -59,6 +59,23 @@ struct CylinderSpec {
 };
 Grid cylinder_o_grid(const CylinderSpec& spec);
 
+// A circular cylinder in a straight channel (Schäfer & Turek 1996's benchmark geometry by
+// default: a 2.2 x 0.41 channel, a cylinder of diameter 0.1 at (0.2, 0.2)), twelve blocks:
+// an O of four blocks from the cylinder to a square of half-width `box` about its centre
+// (straight rays from the centre, uniform in angle, `quarter` cells per quarter, `radial`
+// cells with geometric growth from `first_spacing`), and eight H blocks around the square
+// filling the channel (their cells along the square's sides as the square's; across, as
+// near the square's mid-side spacing; downstream `downstream` cells growing from it).
+// Faces: inlet at x = 0 (three patches), outlet at x = length, walls "bottom-1..3" and
+// "top-1..3", the cylinder "cylinder-1..4", symmetry at z = 0 and depth.
+struct ChannelCylinderSpec {
+  double length = 2.2, height = 0.41, depth = 0.1, radius = 0.05, box = 0.1;
+  std::array<double, 2> centre{0.2, 0.2};
+  int quarter = 16, radial = 16, downstream = 64;
+  double first_spacing = 0.002;  // absolute, at the cylinder
+};
+Grid channel_cylinder_grid(const ChannelCylinderSpec& spec);
+
 // Thin swept wing with a wall-mounted root (y = 0): an O-H grid, eight blocks
 // {upper, lower} x {near, far} x {wing span, beyond the tip}. Near the wing the grid is an
 // O around the section; beyond the tip the grid surfaces continue with the section
