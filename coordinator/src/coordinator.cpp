@@ -408,12 +408,13 @@ class Coordinator {
     case_copy << case_text;
     if (!case_in || !case_copy.flush()) throw RunFailure(fmt::format("cannot copy {} into {}/case.yaml", config_.case_file, dir));
     std::ofstream state(dir + "/coordinator.state");
-    // The time step and start time too: a restart must keep them (BDF2 and the GCL reach
-    // back to the steps before, and the time would jump); version 3 ends in the checksum
-    // of the lines before it, version 4 adds that of case.yaml.
+    // The time step, start time and this step's time too: a restart keeps t0 (the time
+    // would jump) and the step unless allowed to change it (BDF2 and the GCL reach back to
+    // the steps before); version 3 ends in the checksum of the lines before it, version 4
+    // adds that of case.yaml, version 5 the time.
     const std::string text =
-        fmt::format("partita-coordinator-state-4\nstep {}\ndt {:.17g}\nt0 {:.17g}\ncase {:016x}\n", step, config_.dt, config_.t0,
-                    fnv1a64(case_text.data(), case_text.size()));
+        fmt::format("partita-coordinator-state-5\nstep {}\ndt {:.17g}\nt0 {:.17g}\ncase {:016x}\ntime {:.17g}\n", step, config_.dt,
+                    config_.t0, fnv1a64(case_text.data(), case_text.size()), time);
     state << text << fmt::format("check {:016x}\n", fnv1a64(text.data(), text.size()));
     if (!state.flush()) throw RunFailure(fmt::format("cannot write {}/coordinator.state", dir));
     spdlog::info("coordinator: restart files of step {} in {}", step, dir);
@@ -423,7 +424,8 @@ class Coordinator {
     std::ifstream file(dir + "/coordinator.state");
     const std::string whole((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
     std::string body = whole;
-    const bool checked = whole.rfind("partita-coordinator-state-3\n", 0) == 0 || whole.rfind("partita-coordinator-state-4\n", 0) == 0;
+    const bool checked = whole.rfind("partita-coordinator-state-3\n", 0) == 0 || whole.rfind("partita-coordinator-state-4\n", 0) == 0 ||
+                         whole.rfind("partita-coordinator-state-5\n", 0) == 0;
     if (checked) {  // its last line: the checksum of the lines before
       const auto at = whole.rfind("check ");
       std::uint64_t stored = 0;
@@ -437,17 +439,26 @@ class Coordinator {
     long step = -1;
     double dt = 0, t0 = 0;
     const bool read = static_cast<bool>(in >> magic >> key >> step);
-    const bool v4 = magic == "partita-coordinator-state-4";
+    const bool v5 = magic == "partita-coordinator-state-5";
+    const bool v4 = magic == "partita-coordinator-state-4" || v5;
     const bool v2 = magic == "partita-coordinator-state-2" || magic == "partita-coordinator-state-3" || v4;
-    std::string case_key, case_hash;
+    std::string case_key, case_hash, time_key;
+    double time = 0;
     if (!read || (!v2 && magic != "partita-coordinator-state-1") || key != "step" || step < 0 ||
         (v2 && !(in >> dt_key >> dt >> t0_key >> t0 && dt_key == "dt" && t0_key == "t0")) ||
-        (v4 && !(in >> case_key >> case_hash && case_key == "case")))
+        (v4 && !(in >> case_key >> case_hash && case_key == "case")) || (v5 && !(in >> time_key >> time && time_key == "time")))
       throw RunFailure(fmt::format("{}/coordinator.state is missing or not a Partita restart file", dir));
-    if (v2 && dt != config_.dt)
+    if (!v5) time = t0 + static_cast<double>(step) * (v2 ? dt : config_.dt);
+    const bool dt_allowed = std::any_of(allow_changed.begin(), allow_changed.end(), [](const std::string& k) { return k == "time.dt" || k == "time"; });
+    if (v2 && dt != config_.dt && !dt_allowed)
       throw RunFailure(fmt::format("restart from {}: its steps were of {:.17g} s, the case's time.dt is {:.17g} s; a restart keeps the "
-                                   "time step (BDF2 and the GCL reach back to the steps before): give time.dt {:.17g}, or start afresh",
+                                   "time step (BDF2 and the GCL reach back to the steps before): give time.dt {:.17g}, start afresh, "
+                                   "or give --allow-changed time.dt (nodes with BDF2 then take one backward-Euler step)",
                                    dir, dt, config_.dt, dt));
+    if (v2 && dt != config_.dt)
+      spdlog::warn("coordinator: restart from {} with time.dt {:.17g} s in place of its {:.17g} s (allowed): the time goes on from "
+                   "{:.17g} s; nodes with BDF2 or a second-order GCL take one backward-Euler step",
+                   dir, config_.dt, dt, time);
     if (v2 && t0 != config_.t0)
       throw RunFailure(fmt::format("restart from {}: its run started at t0 = {:.17g} s, the case's time.t0 is {:.17g} s (the time would "
                                    "jump): give time.t0 {:.17g}",
@@ -465,7 +476,8 @@ class Coordinator {
     if (step >= config_.steps)
       throw RunFailure(fmt::format("restart step {} is not before the case's last step {}", step, config_.steps));
     step_ = static_cast<std::uint32_t>(step);
-    round(contract::RESTORE, step_, 0, config_.t0 + static_cast<double>(step) * config_.dt, dir);
+    if (v2 && dt != config_.dt) base_step_ = step, base_time_ = time;  // else t0 + n dt as in one run, to the last bit
+    round(contract::RESTORE, step_, 0, time, dir);
     spdlog::info("coordinator: restarted every node from step {} ({})", step, dir);
     return step + 1;
   }
@@ -475,7 +487,14 @@ class Coordinator {
   std::vector<std::string> allow_changed;  // case keys (or sections) a restart may change
 
  private:
+  // The time of step n: from t0, or from the restart step's own time (the steps before a
+  // restart that changed dt were of the old size).
+  double time_of(long n) const { return base_time_ + static_cast<double>(n - base_step_) * config_.dt; }
+  long base_step_ = 0;
+  double base_time_ = 0;
+
   void drive() {
+    base_step_ = 0, base_time_ = config_.t0;
     start_ = Clock::now();
     last_progress_ = start_ - std::chrono::hours(1);
     const long first = restart_from.empty() ? 0 : restore(restart_from);
@@ -485,7 +504,7 @@ class Coordinator {
       const auto step_start = Clock::now();
       step_ = static_cast<std::uint32_t>(n);
       iteration_ = 0;
-      const double time = config_.t0 + static_cast<double>(n) * config_.dt;
+      const double time = time_of(n);
       auto reports = round(contract::ADVANCE, step_, 0, time);
       int count = 1;
       record_iteration(step_, 0, reports);

@@ -637,8 +637,11 @@ StepStats FlowSolver::step(double dt, const grid::Grid* new_grid) {
   if (!(dt > 0)) throw std::runtime_error("flow solver: time step must be positive");
   omp_set_num_threads(settings_.threads);  // this solver's; another in the process may differ
   steady_ = false;
-  // Shift the time levels (swaps: the level two back is overwritten anyway).
-  have_old2_ = steps_ > 0;
+  // Shift the time levels (swaps: the level two back is overwritten anyway). BDF2 and the
+  // second-order GCL need the step before of the same size: after a restart that changed
+  // dt this step is backward Euler.
+  have_old2_ = steps_ > 0 && (last_dt_ == 0 || last_dt_ == dt);
+  last_dt_ = dt;
   std::swap(u_old2_, u_old_);
   u_old_ = u_;
   motion_.shift();
@@ -779,6 +782,7 @@ std::vector<std::uint8_t> FlowSolver::save_state() const {
     w.vector(Eigen::Map<const Eigen::VectorXd>((*v)[0].data(), static_cast<Eigen::Index>(3 * v->size())));
   // The grid of this time level: the next step's grid motion starts from it.
   w.vector(Eigen::Map<const Eigen::VectorXd>(mesh_.points[0].data(), static_cast<Eigen::Index>(3 * mesh_.points.size())));
+  w.f64(last_dt_);
   return w.data();
 }
 
@@ -796,6 +800,7 @@ void FlowSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
     for (std::size_t i = 0; i < v->size(); ++i) (*v)[i] = x.segment<3>(static_cast<Eigen::Index>(3 * i));
   }
   const Eigen::VectorXd xyz = r.vector();
+  last_dt_ = r.at_end() ? 0.0 : r.f64();  // (absent in checkpoints before it was kept)
   if (static_cast<std::size_t>(xyz.size()) != 3 * mesh_.points.size() || !r.at_end())
     throw std::runtime_error("flow solver checkpoint: wrong size");
   std::vector<Eigen::Vector3d> pts(mesh_.points.size());

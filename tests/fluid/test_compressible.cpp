@@ -719,7 +719,7 @@ TEST(GasCheckpoint, RestoreRepeatsTheStepsOnAMovingGridBitForBit) {
     ASSERT_EQ(a.velocity(c), b.velocity(c)) << c;
     ASSERT_EQ(a.fields().T[c], b.fields().T[c]) << c;
   }
-  EXPECT_THROW(b.restore_state(std::vector<std::uint8_t>(state.begin(), state.end() - 8)), std::runtime_error);
+  EXPECT_THROW(b.restore_state(std::vector<std::uint8_t>(state.begin(), state.end() - 12)), std::runtime_error);  // into the grid points
 }
 
 TEST(LowMachLimit, CavityAtLidMach005IsTheIncompressibleCavity) {

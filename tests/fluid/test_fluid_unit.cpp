@@ -371,8 +371,33 @@ TEST(FlowCheckpoint, RestoreThenStepRepeatsTheStepBitForBit) {
   f.step(0.05);
   EXPECT_EQ(f.pressure(), once);
   auto bad = saved;
-  bad.resize(bad.size() - 8);
+  bad.resize(bad.size() - 12);  // into the grid's points
   EXPECT_THROW(f.restore_state(bad), std::runtime_error);
+}
+
+TEST(FlowCheckpoint, AStepOfAnotherSizeAfterARestoreIsBackwardEuler) {
+  // BDF2 reaches back over two steps of one size: after a restart that changed dt
+  // (--allow-changed time.dt) the first step is backward Euler from the restored state,
+  // bit for bit; with the same dt the restored state's history is used (not Euler).
+  FlowSettings s;
+  s.algorithm = Algorithm::Piso;
+  s.gcl = Gcl::SecondOrderImplicit;
+  s.patches["lid"] = {Eigen::Vector3d(1, 0, 0), 0.0};
+  FlowSolver bdf2(small_cavity(), s);
+  for (int n = 0; n < 3; ++n) bdf2.step(0.05);
+  const auto saved = bdf2.save_state();
+  FlowSettings e = s;
+  e.gcl = Gcl::FirstOrderImplicit;
+  FlowSolver euler(small_cavity(), e);
+  euler.restore_state(saved);
+  euler.step(0.02);
+  bdf2.step(0.02);
+  EXPECT_EQ(bdf2.pressure(), euler.pressure());
+  bdf2.restore_state(saved);
+  euler.restore_state(saved);
+  bdf2.step(0.05);
+  euler.step(0.05);
+  EXPECT_NE(bdf2.pressure(), euler.pressure());
 }
 
 TEST(FlowCheckpoint, RestoreRepeatsTheStepOnAMovingGridWithEveryGclScheme) {

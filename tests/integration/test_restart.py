@@ -58,6 +58,14 @@ class Restart(unittest.TestCase):
             r = h.run(h.write_case(tmp, other, "other.yaml"), bad, "--restart", folder, ns=ns)
             self.assertEqual(r.returncode, 1)
             self.assertIn("its steps were of 0.01 s, the case's time.dt is 0.02 s", h.log(bad, "coordinator"))
+            # Allowed, it goes on from t = 0.3 in steps of 0.02 (BDF2 nodes take one
+            # backward-Euler step: FlowCheckpoint.AStepOfAnotherSizeAfterARestoreIsBackwardEuler).
+            r = h.run(h.write_case(tmp, other, "other.yaml"), bad, "--restart", folder, "--allow-changed", "time.dt", ns=ns)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertIn("with time.dt 0.02 s in place of its 0.01 s (allowed)", h.log(bad, "coordinator"))
+            times = h.column(h.read_csv(os.path.join(bad, "monitors.csv")), "time")
+            self.assertAlmostEqual(times[0], 0.32, places=12)  # step 31
+            self.assertAlmostEqual(times[-1], 0.70, places=12)  # step 50
             with open(os.path.join(first, "monitors.csv")) as f:
                 self.assertEqual(len(f.read().splitlines()), 32)  # the first leg's history kept: header, steps 0..30
             # Into the run's own output, from step 20 (as after a crash past it): the rows

@@ -82,7 +82,7 @@ void GasSolver::set_patch_values(const std::string& name, std::vector<GasPatchVa
 void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, motion_, bstate_); }
 
 void GasSolver::move_grid(double dt, const grid::Grid& grid) {
-  motion_.move(mesh_, grid, dt, motion_.second_order() && steps_ > 0);
+  motion_.move(mesh_, grid, dt, motion_.second_order() && history(dt));
   // Every level's face volume fluxes carried to the new face areas with its own velocity,
   // u_f . (S^{n+1} - S^n), so that the momentum interpolation compares fluxes of one
   // geometry (the level before last was carried to S^n in the step before).
@@ -149,7 +149,8 @@ GasStepStats GasSolver::step(double dt, const grid::Grid* new_grid) {
     move_grid(dt, *new_grid);
   else
     motion_.rest(mesh_);
-  const bool bdf2 = settings_.time_scheme == TimeScheme::Bdf2 && steps_ > 0;
+  const bool bdf2 = settings_.time_scheme == TimeScheme::Bdf2 && history(dt);
+  last_dt_ = dt;
   time_ = bdf2 ? TimeDerivative{false, dt, 1.5, -2.0, 0.5, {}} : TimeDerivative{false, dt, 1.0, -1.0, 0.0, {}};
   if (!bdf2) old2_ = old_;
   if (bdf2 && settings_.extrapolate) extrapolate_start();
@@ -289,6 +290,7 @@ std::vector<std::uint8_t> GasSolver::save_state() const {
   for (const auto* v : checkpoint_vectors(*this)) w.vector(Eigen::Map<const Eigen::VectorXd>(v->data(), static_cast<Eigen::Index>(v->size())));
   for (const auto* pts : {&motion_.points_old2, &mesh_.points})
     w.vector(Eigen::Map<const Eigen::VectorXd>((*pts)[0].data(), static_cast<Eigen::Index>(3 * pts->size())));
+  w.f64(last_dt_);
   return w.data();
 }
 
@@ -307,6 +309,7 @@ void GasSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
     if (static_cast<std::size_t>(x.size()) != 3 * target->size()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
     for (std::size_t i = 0; i < target->size(); ++i) (*target)[i] = x.segment<3>(static_cast<Eigen::Index>(3 * i));
   }
+  last_dt_ = r.at_end() ? 0.0 : r.f64();  // (absent in checkpoints before it was kept)
   if (!r.at_end()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
   if (pts != mesh_.points) mesh_.update_geometry(pts);
   // The rest of the boundary state follows from these at the next step's first update.

@@ -190,6 +190,7 @@ class FlowSolver {
   std::array<std::vector<double>, 3> slip_velocity_;
   double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
   bool have_old2_ = false;
+  double last_dt_ = 0;  // of the step before (0: none known): BDF2 and the GCL reach back only over equal steps
   bool pressure_matrix_current_ = false;  // work_.laplacian belongs to the current momentum matrix
   // The grid moved in this step or the last: old fluxes are carried to the new face areas.
   bool grid_moved_ = false;
