@@ -2,7 +2,7 @@ description: >
   Laminar flow around a cylinder in a channel, Schäfer & Turek (1996) benchmark 2D-2:
   a 2.2 x 0.41 channel, a cylinder of diameter 0.1 at (0.2, 0.2), a parabolic inflow of
   peak 1.5 (mean 1), nu = 0.001: Re = 100, periodic vortex shedding. The fluid node alone
-  on the project's own twelve-block channel-cylinder grid (4 098 cells). BDF2 with SIMPLEC
+  on the project's own twelve-block channel-cylinder grid (4 983 cells). BDF2 with SIMPLEC
   iterated to convergence each step (8 outer iterations, as fast here as PISO): PISO's
   lagged convecting flux is first order in time whatever the time scheme, and at this
   time step raised the lift amplitude by 15 % (docs/fluid.md). Published: C_D max
@@ -22,8 +22,9 @@ nodes:
     surface_mesh: channel
     grid:
       generator: channel-cylinder
-      quarter: 16
-      radial: 16
+      box: 0.15
+      quarter: 24
+      radial: 24
       downstream: 64
       first_spacing: 0.002
     flow:
