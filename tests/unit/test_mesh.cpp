@@ -179,10 +179,12 @@ TEST(Grid, ChannelCylinderGridFillsTheChannelAroundTheCylinder) {
     for (int k = 0; k + 1 < b.nk; ++k)
       for (int j = 0; j + 1 < b.nj; ++j)
         for (int i = 0; i + 1 < b.ni; ++i) total += cell_volume(b, i, j, k);
-    for (int f = 0; f < kFaces; ++f) kinds[b.faces[static_cast<std::size_t>(f)].kind == Boundary::Wall ? b.faces[static_cast<std::size_t>(f)].patch
-                                                                                                         : boundary_name(b.faces[static_cast<std::size_t>(f)].kind)]++;
-    if (b.faces[2].kind == Boundary::Wall && b.faces[2].patch.rfind("cylinder-", 0) == 0)
-      for (int i = 0; i < b.ni; ++i) EXPECT_NEAR((b.at(i, 0, 0) - Eigen::Vector3d(0.2, 0.2, 0)).norm(), 0.05, 1e-15) << b.name;
+    for (const auto& face : b.faces) kinds[face.kind == Boundary::Wall ? face.patch : boundary_name(face.kind)]++;
+    if (b.faces[2].kind == Boundary::Wall && b.faces[2].patch.rfind("cylinder-", 0) == 0) {
+      for (int i = 0; i < b.ni; ++i) {
+        EXPECT_NEAR((b.at(i, 0, 0) - Eigen::Vector3d(0.2, 0.2, 0)).norm(), 0.05, 1e-15) << b.name;
+      }
+    }
   }
   const double polygon = 0.5 * 32 * 0.05 * 0.05 * std::sin(2 * M_PI / 32);
   EXPECT_NEAR(total, (2.2 * 0.41 - polygon) * 0.1, 1e-12);
