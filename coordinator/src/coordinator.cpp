@@ -449,7 +449,7 @@ class Coordinator {
         (v4 && !(in >> case_key >> case_hash && case_key == "case")) || (v5 && !(in >> time_key >> time && time_key == "time")))
       throw RunFailure(fmt::format("{}/coordinator.state is missing or not a Partita restart file", dir));
     if (!v5) time = t0 + static_cast<double>(step) * (v2 ? dt : config_.dt);
-    const bool dt_allowed = std::any_of(allow_changed.begin(), allow_changed.end(), [](const std::string& k) { return k == "time.dt" || k == "time"; });
+    const bool dt_allowed = allowed_on_restart("time.dt", allow_changed);
     if (v2 && dt != config_.dt && !dt_allowed)
       throw RunFailure(fmt::format("restart from {}: its steps were of {:.17g} s, the case's time.dt is {:.17g} s; a restart keeps the "
                                    "time step (BDF2 and the GCL reach back to the steps before): give time.dt {:.17g}, start afresh, "

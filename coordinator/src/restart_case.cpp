@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -72,6 +73,10 @@ bool free_on_restart(const std::string& key) {
   return false;
 }
 
+bool allowed_on_restart(const std::string& key, const std::vector<std::string>& allowed) {
+  return std::any_of(allowed.begin(), allowed.end(), [&](const std::string& section) { return under(key, section); });
+}
+
 std::vector<std::string> restart_case_changes(const YAML::Node& before, const YAML::Node& now,
                                               const std::vector<std::string>& allowed) {
   const auto a = flatten_case(before), b = flatten_case(now);
@@ -83,9 +88,7 @@ std::vector<std::string> restart_case_changes(const YAML::Node& before, const YA
     const auto ia = a.find(key), ib = b.find(key);
     const std::string va = ia == a.end() ? "(absent)" : ia->second, vb = ib == b.end() ? "(absent)" : ib->second;
     if (va == vb || free_on_restart(key)) continue;
-    bool ok = false;
-    for (const auto& section : allowed) ok = ok || under(key, section);
-    if (!ok) out.push_back(fmt::format("{}: {} -> {}", key, va, vb));
+    if (!allowed_on_restart(key, allowed)) out.push_back(fmt::format("{}: {} -> {}", key, va, vb));
   }
   return out;
 }

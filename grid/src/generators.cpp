@@ -235,8 +235,8 @@ Grid channel_cylinder_grid(const ChannelCylinderSpec& s) {
   const double spacing = a * M_PI / (2.0 * s.quarter);
   auto cells_across = [&](double gap) { return std::max(2, static_cast<int>(std::lround(gap / spacing))); };
   auto uniform = [](double from, double to, int cells) {
-    std::vector<double> v;
-    for (int i = 0; i <= cells; ++i) v.push_back(from + (to - from) * i / cells);
+    auto v = uniform_distribution(cells + 1);
+    for (auto& x : v) x = from + (to - from) * x;
     return v;
   };
   std::vector<double> downstream = geometric_distribution(s.downstream + 1, spacing / (s.length - cx - a));

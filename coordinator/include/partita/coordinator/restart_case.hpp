@@ -19,6 +19,9 @@ std::map<std::string, std::string> flatten_case(const YAML::Node& root);
 // progress line, post-processing, and per node its executable, threads and output.
 bool free_on_restart(const std::string& key);
 
+// Whether --allow-changed's `allowed` (keys, or whole sections: "time") names `key`.
+bool allowed_on_restart(const std::string& key, const std::vector<std::string>& allowed);
+
 // The changes from `before` to `now` a restart must not make, one line each
 // ("key: old -> new"); `allowed` names keys (or whole sections: "nodes.fluid.flow")
 // the user lets change.
