@@ -37,9 +37,9 @@ void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<doubl
 }
 
 void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
-                              const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, bool bounded,
+                              const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, Convection scheme,
                               std::vector<double>& source) {
-  const bool diffusion = !gamma.empty();
+  const bool diffusion = !gamma.empty(), bounded = scheme != Convection::Upwind;
   // Each face's two terms first (face-parallel), then gathered by the cells.
   thread_local std::vector<double> tl_convection, tl_diffusion;  // kept between calls; used through references
   auto& convection = tl_convection;
@@ -52,8 +52,16 @@ void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, 
     if (bounded && mf != 0.0) {
       const bool from_owner = mf > 0;
       const std::size_t C = from_owner ? o : n, D = from_owner ? n : o;
-      const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
-      convection[f] = mf * van_leer_correction(phi[C], phi[D], grad[C], dCD);
+      if (scheme == Convection::VanLeer) {
+        const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
+        convection[f] = mf * van_leer_correction(phi[C], phi[D], grad[C], dCD);
+      } else {
+        // Central: the linear face value; hybrid: central where the cell Peclet number
+        // |m| / D is below 2 (where it cannot oscillate), upwind elsewhere (Spalding 1972).
+        const double Df = diffusion ? gamma[f] * orthogonal_coefficient(mesh.area[f], mesh.delta[f]) : 0.0;
+        const bool central = scheme == Convection::Central || std::abs(mf) < 2.0 * Df;
+        convection[f] = central ? mf * (interpolate(mesh, phi, f) - phi[C]) : 0.0;
+      }
     }
     if (diffusion) {
       const Eigen::Vector3d& S = mesh.area[f];

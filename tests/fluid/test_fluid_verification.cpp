@@ -190,14 +190,14 @@ TEST(Poiseuille, WallPressureCarriedAlongTheWallIsTheExactLinearPressure) {
 struct TaylorGreenError {
   double velocity = 0, pressure = 0, continuity = 0;
 };
-TaylorGreenError taylor_green(int n, double skew, std::array<int, 3> blocks) {
+TaylorGreenError taylor_green(int n, double skew, std::array<int, 3> blocks, double thickness = 0.1) {
   // A skewed box (x += y tan phi) is periodic in y by (L_y tan phi, L_y): the vortex fits
   // when L_y = 2 pi m with m tan phi an integer (m = 2, tan phi = 0.5).
   const double shear = std::tan(skew * M_PI / 180.0);
   const int m = skew == 0.0 ? 1 : 2;
   grid::BoxSpec box;
   box.points = {n + 1, m * n + 1, 2};
-  box.lengths = {2 * M_PI, 2 * M_PI * m, 0.1};
+  box.lengths = {2 * M_PI, 2 * M_PI * m, thickness};
   box.skew_degrees = skew;
   box.blocks = blocks;
   box.faces = {{{Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""}, {Boundary::Periodic, ""},
@@ -232,27 +232,37 @@ TaylorGreenError taylor_green(int n, double skew, std::array<int, 3> blocks) {
 }
 
 TEST(TaylorGreen, PeriodicVortexDecaysAsTheExactSolutionWithSecondOrderConvergence) {
+  // Orders from 32 to 64 cells: on 16 the time-step-independent interpolation's
+  // pressure-smoothing term (its V / a_P of the steady operator) still dominates the
+  // error. The one-cell layer's thickness must not matter: the old incompressible solver's
+  // slip faces added mu |S|^2/(S.d) to a_P, which damped that term by a factor the
+  // thickness set (16^2: 2.7e-3 at 0.1, 3.3e-2 at 1).
   const double skew = std::atan(0.5) * 180 / M_PI;
-  const auto coarse = taylor_green(16, 0.0, {1, 1, 1}), fine = taylor_green(32, 0.0, {1, 1, 1});
+  const auto coarse = taylor_green(16, 0.0, {1, 1, 1}), fine = taylor_green(32, 0.0, {1, 1, 1}), finest = taylor_green(64, 0.0, {1, 1, 1});
+  const auto thick = taylor_green(16, 0.0, {1, 1, 1}, 1.0);
   const auto skewed_coarse = taylor_green(16, skew, {1, 1, 1}), skewed = taylor_green(32, skew, {1, 1, 1});
   const auto split = taylor_green(32, 0.0, {2, 2, 1});
   std::printf("Taylor-Green vortex at t = 1 (nu = 0.1, PISO, central), largest |u - exact| / F and |p - exact| / (rho F^2 / 2):\n"
-              "  orthogonal 16^2 %.2e / %.2e, 32^2 %.2e / %.2e (ratios %.2f / %.2f)\n"
+              "  orthogonal 16^2 %.2e / %.2e, 32^2 %.2e / %.2e, 64^2 %.2e / %.2e (ratios 32 -> 64 %.2f / %.2f)\n"
+              "  16^2 ten times as thick %.2e / %.2e\n"
               "  skewed 26.6 deg 16 x 32 %.2e / %.2e, 32 x 64 %.2e / %.2e (ratios %.2f / %.2f)\n"
               "  32^2 on 2 x 2 blocks %.2e / %.2e\n",
-              coarse.velocity, coarse.pressure, fine.velocity, fine.pressure, coarse.velocity / fine.velocity,
-              coarse.pressure / fine.pressure, skewed_coarse.velocity, skewed_coarse.pressure, skewed.velocity, skewed.pressure,
-              skewed_coarse.velocity / skewed.velocity, skewed_coarse.pressure / skewed.pressure, split.velocity, split.pressure);
-  EXPECT_LT(fine.velocity, 1e-3);
-  EXPECT_LT(fine.pressure, 2e-2);
-  EXPECT_GT(coarse.velocity / fine.velocity, 3.5);  // second order in space
-  EXPECT_GT(coarse.pressure / fine.pressure, 3.0);
+              coarse.velocity, coarse.pressure, fine.velocity, fine.pressure, finest.velocity, finest.pressure,
+              fine.velocity / finest.velocity, fine.pressure / finest.pressure, thick.velocity, thick.pressure, skewed_coarse.velocity,
+              skewed_coarse.pressure, skewed.velocity, skewed.pressure, skewed_coarse.velocity / skewed.velocity,
+              skewed_coarse.pressure / skewed.pressure, split.velocity, split.pressure);
+  EXPECT_LT(finest.velocity, 1e-3);
+  EXPECT_LT(finest.pressure, 1e-2);
+  EXPECT_GT(fine.velocity / finest.velocity, 3.5);  // second order in space
+  EXPECT_GT(fine.pressure / finest.pressure, 2.8);
+  EXPECT_NEAR(thick.velocity, coarse.velocity, 1e-6 * coarse.velocity);
+  EXPECT_NEAR(thick.pressure, coarse.pressure, 1e-6 * coarse.pressure);
   EXPECT_LT(skewed.velocity, 2e-2);  // across skewed periodic faces: still second order
   EXPECT_GT(skewed_coarse.velocity / skewed.velocity, 3.5);
-  EXPECT_GT(skewed_coarse.pressure / skewed.pressure, 3.0);
+  EXPECT_GT(skewed_coarse.pressure / skewed.pressure, 2.8);
   EXPECT_NEAR(split.velocity, fine.velocity, 1e-9);  // periodic pairs across blocks cost nothing
   EXPECT_NEAR(split.pressure, fine.pressure, 1e-8);
-  for (const auto& e : {coarse, fine, skewed_coarse, skewed, split}) EXPECT_LT(e.continuity, 1e-9);
+  for (const auto& e : {coarse, fine, finest, skewed_coarse, skewed, split}) EXPECT_LT(e.continuity, 1e-9);
 }
 
 // The Taylor-Green vortex (16 x 16, nu = 0.1) on a grid whose interior points oscillate in

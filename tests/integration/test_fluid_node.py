@@ -172,17 +172,17 @@ class FluidNode(unittest.TestCase):
         # log shows the iterations every 5 s.
         case = cavity_case(dt=0.01, steps=2, vtk_every=0)
         case["run"] = {"step_timeout": 1}
-        case["nodes"]["fluid"]["initial"] = {"steady_iterations": 15000, "steady_tolerance": 1e-15}
+        case["nodes"]["fluid"]["initial"] = {"steady_iterations": 1500, "steady_tolerance": 1e-30}
         tmp = h.workdir("fluid-steady-start")
         out = os.path.join(tmp, "run")
         with h.Netns() as ns:
             r = h.run(h.write_case(tmp, case), out, ns=ns)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         log = h.log(out, "fluid")
-        took = float(re.search(r"initial steady flow: 15000 SIMPLE iterations.* in ([0-9.]+) s", log).group(1))
+        took = float(re.search(r"initial steady flow: 1500 SIMPLE iterations.* in ([0-9.]+) s", log).group(1))
         self.assertGreater(took, 1.0)
         if took >= 5.5:  # a progress line every 5 s
-            self.assertRegex(log, r"steady start: \d+ of at most 15000 \(residuals momentum")
+            self.assertRegex(log, r"steady start: \d+ of at most 1500 \(residuals momentum")
 
     def test_a_lid_velocity_given_as_an_expression_runs_as_the_constant(self):
         # The node path of boundary profiles (set at each step's time): the cavity's lid as

@@ -25,7 +25,7 @@ double EnergyEquation::solve(const FvMesh& mesh, const GasSettings& s, const Gas
   add_upwind_convection_diffusion(mesh, now.mflux, gamma_, A_, ConvectionForm::Convective);
   gauss_gradient(mesh, now.H, bs.H, gH_);
   source_.assign(N, 0.0);
-  add_deferred_corrections(mesh, now.mflux, gamma_, now.H, gH_, s.convection == Convection::VanLeer, source_);
+  add_deferred_corrections(mesh, now.mflux, gamma_, now.H, gH_, s.convection, source_);
   K_.resize(N);
   parallel_for(N, [&](std::size_t c) { K_[c] = 0.5 * now.velocity(c).squaredNorm(); });
   if (!s.inviscid) {

@@ -27,7 +27,11 @@ constexpr NamedCondition kConditions[] = {
     {GasCondition::IsothermalWall, "isothermal-wall"},
 };
 
-GasCondition resolve(Boundary kind, GasCondition given, bool inviscid, const std::string& patch) {
+GasCondition resolve(Boundary kind, GasCondition given, bool inviscid, bool incompressible, const std::string& patch) {
+  if (incompressible && (given == GasCondition::TotalInlet || given == GasCondition::SupersonicInlet))
+    throw std::runtime_error(fmt::format("flow solver: patch '{}': condition {} needs a compressible gas (of a constant density: "
+                                         "velocity-inlet)",
+                                         patch, gas_condition_name(given)));
   if (given != GasCondition::Default) {
     if (inviscid && (given == GasCondition::AdiabaticWall || given == GasCondition::IsothermalWall))
       return GasCondition::SlipWall;
@@ -43,7 +47,7 @@ GasCondition resolve(Boundary kind, GasCondition given, bool inviscid, const std
     case Boundary::FarField:
       return GasCondition::FarField;
     case Boundary::Inlet:
-      return GasCondition::TotalInlet;
+      return incompressible ? GasCondition::VelocityInlet : GasCondition::TotalInlet;
     case Boundary::Outlet:
       return GasCondition::StaticOutlet;
     default:
@@ -96,14 +100,22 @@ GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : sett
     if (it == settings.patches.end()) it = settings.patches.find(grid::boundary_name(patch.kind));
     const bool given = it != settings.patches.end();
     const GasPatchValue value = given ? it->second : GasPatchValue{};
-    const GasCondition c = resolve(patch.kind, value.condition, settings.inviscid, patch.name);
-    if (needs_value(c) && !given)
-      throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}) needs its values", patch.name,
-                                           gas_condition_name(c)));
-    if (needs_value(c) && c != GasCondition::StaticOutlet && !(value.temperature > 0))
+    const bool incompressible = settings.gas.incompressible();
+    const GasCondition c = resolve(patch.kind, value.condition, settings.inviscid, incompressible, patch.name);
+    // Of a constant density an outlet's pressure defaults to 0 (pressures are relative).
+    const bool needed = incompressible ? c != GasCondition::StaticOutlet && (needs_value(c) || patch.kind == Boundary::Lid)
+                                       : needs_value(c) || patch.kind == Boundary::Lid;
+    if (needed && !given)
+      throw std::runtime_error(incompressible ? fmt::format("flow solver: patch '{}' ({}) needs a velocity", patch.name,
+                                                            grid::boundary_name(patch.kind))
+                                              : fmt::format("compressible flow solver: patch '{}' ({}) needs its values", patch.name,
+                                                            gas_condition_name(c)));
+    // Of a constant density the pressure is relative and the temperature unused.
+    if (!incompressible && needs_value(c) && c != GasCondition::StaticOutlet && !(value.temperature > 0))
       throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}): temperature must be positive",
                                            patch.name, gas_condition_name(c)));
-    if ((c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
+    if (!incompressible &&
+        (c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
          c == GasCondition::StaticOutlet) &&
         !(value.pressure > 0))
       throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}): pressure must be positive",
@@ -130,7 +142,7 @@ void GasBoundary::set_face_values(const FvMesh& mesh, std::size_t pi, std::vecto
     const bool needs_p = c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
                          c == GasCondition::StaticOutlet;
     const bool needs_T = needs_value(c) && c != GasCondition::StaticOutlet;
-    if ((needs_p && !(values[i].pressure > 0)) || (needs_T && !(values[i].temperature > 0)))
+    if (!settings_->gas.incompressible() && ((needs_p && !(values[i].pressure > 0)) || (needs_T && !(values[i].temperature > 0))))
       throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}) at ({:g}, {:g}, {:g}): pressure {:g} and "
                                            "temperature {:g} of its profile must be positive",
                                            patch.name, gas_condition_name(c), x.x(), x.y(), x.z(), values[i].pressure,
@@ -150,14 +162,19 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
   // (zero normal gradient, the boundary layer's). On a 30-degree skewed shock tube, p_b =
   // p_P put the waves 5 to 11 cells off; on the bump, zero normal gradient at slip walls
   // made the entropy error first order (mean order 1.68, 1.54 against 2.20, 2.29).
-  std::vector<double> p_face(B), T_face(B);
+  // (Of a constant density the temperature is not needed.)
+  const bool temperature = !gas.incompressible();
+  auto& p_face = p_face_;
+  auto& T_face = T_face_;
+  p_face.resize(B);
+  T_face.resize(B);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     p_face[f] = b.p.size() == B ? b.p[f] : q.p[P];
     T_face[f] = b.T.size() == B ? b.T[f] : q.T[P];
   }
   gauss_gradient(mesh, q.p, p_face, gp_);
-  gauss_gradient(mesh, q.T, T_face, gT_);
+  if (temperature) gauss_gradient(mesh, q.T, T_face, gT_);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
     const Eigen::Vector3d n = mesh.boundary_area[f].normalized();
@@ -174,9 +191,10 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
       return std::clamp(phi[P] + grad.dot(d), lo, hi);
     };
     p_face[f] = bounded(q.p, gp_[P]);
-    T_face[f] = bounded(q.T, gT_[P]);
+    T_face[f] = temperature ? bounded(q.T, gT_[P]) : q.T[P];
   }
-  const std::vector<double> extrapolated_p = std::move(p_face), extrapolated_T = std::move(T_face);
+  const std::vector<double>& extrapolated_p = p_face;
+  const std::vector<double>& extrapolated_T = T_face;
   b.resize(B);
   for (std::size_t pi = 0; pi < mesh.patches.size(); ++pi) {
     const Patch& patch = mesh.patches[pi];
@@ -250,6 +268,16 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
           break;
         }
         case GasCondition::FarField: {
+          if (gas.incompressible()) {  // no waves to choose by: the free stream's direction decides
+            if (v.velocity.dot(S) < 0) {
+              ub = v.velocity;
+              flow = FaceFlow::Inflow;
+            } else {
+              pb = v.pressure;
+              flow = FaceFlow::FixedPressure;
+            }
+            break;
+          }
           // Riemann invariants of the face-normal 1-D problem: R+ = u_n + 2c/(g-1) leaves,
           // R- = u_n - 2c/(g-1) enters; at a supersonic face both come from one side.
           const double cP = gas.sound_speed(q.T[P]), cI = gas.sound_speed(v.temperature);
@@ -284,7 +312,7 @@ void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotio
         case GasCondition::Default:
           break;
       }
-      if (!(pb > 0) || !(Tb > 0))
+      if (!gas.incompressible() && (!(pb > 0) || !(Tb > 0)))
         throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' face next to {}: non-positive {} ({:g})",
                                              patch.name, mesh.describe_cell(P), pb > 0 ? "temperature" : "pressure",
                                              pb > 0 ? Tb : pb));

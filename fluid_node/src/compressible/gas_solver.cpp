@@ -22,8 +22,9 @@ GasSolver::GasSolver(const grid::Grid& grid, GasSettings settings)
   if (settings_.threads < 1) throw std::runtime_error("compressible flow solver: threads must be at least 1");
   if (settings_.outer_iterations < 1 || settings_.correctors < 1)
     throw std::runtime_error("compressible flow solver: outer iterations and correctors must be at least 1");
-  if (settings_.convection != Convection::Upwind && settings_.convection != Convection::VanLeer)
+  if (!settings_.gas.incompressible() && settings_.convection != Convection::Upwind && settings_.convection != Convection::VanLeer)
     throw std::runtime_error("compressible flow solver: convection must be upwind or van Leer");
+  if (settings_.non_orthogonal_correctors < 0) throw std::runtime_error("flow solver: non-orthogonal correctors must not be negative");
   if (settings_.gcl != Gcl::NewGridVolume && motion_.second_order() != (settings_.time_scheme == TimeScheme::Bdf2))
     throw std::runtime_error("compressible flow solver: the GCL scheme must be of the time scheme's order (a first-order one with "
                              "backward Euler, a second-order one with BDF2)");
@@ -36,10 +37,14 @@ void GasSolver::set_uniform(const Eigen::Vector3d& v, double p, double T) {
 }
 
 void GasSolver::set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field) {
+  set_cells([&](std::size_t c) { return field(mesh_.centre[c]); });
+}
+
+void GasSolver::set_cells(const std::function<GasCellState(std::size_t)>& field) {
   const Gas& gas = settings_.gas;
   for (std::size_t c = 0; c < mesh_.cells(); ++c) {
-    const GasCellState s = field(mesh_.centre[c]);
-    if (!(s.pressure > 0 && s.temperature > 0))
+    const GasCellState s = field(c);
+    if (!gas.incompressible() && !(s.pressure > 0 && s.temperature > 0))
       throw std::runtime_error(fmt::format("compressible flow solver: initial state in {}: pressure and temperature must be positive",
                                            mesh_.describe_cell(c)));
     for (int q = 0; q < 3; ++q) now_.u[static_cast<std::size_t>(q)][c] = s.velocity(q);
@@ -102,7 +107,7 @@ void GasSolver::move_grid(double dt, const grid::Grid& grid) {
   }
 }
 
-GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
+GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple, const std::function<void(const GasStepStats&)>& each) {
   // SIMPLE or PISO inside the step (seed Figure 3-3, eqs 3-68 ... 3-79): momentum with
   // the current pressure, pressure correction(s) with the density change, energy; then
   // again until the residuals fall below the tolerance.
@@ -118,13 +123,14 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple) {
     s.momentum_residual = momentum_.solve(mesh_, settings_, now_, bstate_.p);
     for (int k = 0; k < settings_.correctors; ++k) {
       momentum_.update_hbya(mesh_, now_);
-      const auto r = pressure_.correct(mesh_, settings_, levels, momentum_, ap, au);
+      const auto r = pressure_.correct(mesh_, settings_, levels, momentum_, ap, au, !simple && k + 1 == settings_.correctors);
       if (k == 0) s.continuity = r.continuity;
       last = r;
       s.pressure_iterations += r.iterations;
       refresh_boundary();
     }
-    s.energy_residual = energy_.solve(mesh_, settings_, levels, ae);
+    if (!settings_.gas.incompressible()) s.energy_residual = energy_.solve(mesh_, settings_, levels, ae);
+    if (each) each(s);
     if (std::max({s.momentum_residual, s.energy_residual, s.continuity}) < tolerance) {
       s.converged = true;
       break;
@@ -185,11 +191,11 @@ void GasSolver::extrapolate_start() {
   }
 }
 
-GasStepStats GasSolver::solve_steady(int max_iterations, double tolerance) {
+GasStepStats GasSolver::solve_steady(int max_iterations, double tolerance, const std::function<void(const GasStepStats&)>& each) {
   omp_set_num_threads(settings_.threads);
   time_ = TimeDerivative{};
   old_ = old2_ = now_;
-  return iterate(max_iterations, tolerance, true);
+  return iterate(max_iterations, tolerance, true, each);
 }
 
 double GasSolver::mach(std::size_t c) const { return now_.velocity(c).norm() / settings_.gas.sound_speed(now_.T[c]); }

@@ -25,15 +25,15 @@ Eigen::Matrix3d face_stress(double mu, const Eigen::Matrix3d& G) {
 void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, double relax, bool fresh) {
   const std::size_t N = mesh.cells(), F = mesh.faces();
   const GasFields& u = q.now;
+  ++assemblies_;
   reset_matrix(mesh, A_);
   face_viscosity(mesh, s, u, mu_face_);
   add_upwind_convection_diffusion(mesh, u.mflux, mu_face_, A_, ConvectionForm::Convective);
-  const bool bounded = s.convection == Convection::VanLeer;
   for (int c = 0; c < 3; ++c) {
     const auto k = static_cast<std::size_t>(c);
     gauss_gradient(mesh, u.u[k], q.boundary.u[k], grad_[k]);
     source_[k].assign(N, 0.0);
-    add_deferred_corrections(mesh, u.mflux, mu_face_, u.u[k], grad_[k], bounded, source_[k]);
+    add_deferred_corrections(mesh, u.mflux, mu_face_, u.u[k], grad_[k], s.convection, source_[k]);
     // The deferred correction itself under-relaxed between outer iterations: where the
     // limiter's kink sits at a cell, the bare fixed-point map overshoots (a two-cycle of the
     // momentum residual); averaging with the last correction contracts it again, and the
@@ -65,11 +65,27 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
     const double inflow = std::max(-u.bmflux[f], 0.0);  // convective form: inflow faces only
     A_.diag[P] += inflow;
     for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += inflow * q.boundary.u[static_cast<std::size_t>(c)][f];
-    if (q.boundary.no_slip[f] && !s.inviscid) {
-      const Eigen::Vector3d& S = mesh.boundary_area[f];
-      const double D = s.gas.viscosity(q.boundary.T[f]) * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
+    if (s.inviscid) continue;
+    const Eigen::Vector3d& S = mesh.boundary_area[f];
+    const double mu = s.gas.viscosity(q.boundary.T[f]);
+    // Viscous stress from the face's velocity at walls and where it is given (inflow: a
+    // parabolic inlet profile otherwise left its first cells 4 % off the parabola).
+    if (q.boundary.no_slip[f] || q.boundary.flow[f] == FaceFlow::Inflow) {
+      const double D = mu * orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
       A_.diag[P] += D;
       for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += D * q.boundary.u[static_cast<std::size_t>(c)][f];
+    }
+    // And the rest of the stress, mu (grad u^T - 2/3 div u I) . S, as on the interior faces,
+    // from the cell's gradient, on every face but a slip wall's (no shear there). Left
+    // out, a cell at an inlet or outlet of a sheared flow kept the interior face's
+    // mu du/dy |S| unbalanced, a transverse force (a parabolic channel's end cells 2-4 %
+    // off the parabola); with it an outlet is du/dn = 0 as in the incompressible
+    // solver's Laplacian form.
+    if (q.boundary.flow[f] != FaceFlow::Closed || q.boundary.no_slip[f]) {
+      Eigen::Matrix3d G;
+      for (int c = 0; c < 3; ++c) G.row(c) = grad_[static_cast<std::size_t>(c)][P].transpose();
+      const Eigen::Vector3d rest = mu * (G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity()) * S;
+      for (int c = 0; c < 3; ++c) source_[static_cast<std::size_t>(c)][P] += rest(c);
     }
   }
   // Time derivative of rho J u (METHOD.md §1, eq. 3-57's rho J / dt), backward Euler or BDF2,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "partita/fluid/compressible/equations.hpp"
 #include "partita/fluid/discretization.hpp"
@@ -10,7 +11,8 @@
 namespace partita::fluid {
 
 CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettings& s, const GasLevels& q,
-                                             const MomentumEquation& momentum, double relax_pressure, double relax_velocity) {
+                                             const MomentumEquation& momentum, double relax_pressure, double relax_velocity,
+                                             bool last) {
   const std::size_t N = mesh.cells(), F = mesh.faces(), B = mesh.boundary_faces();
   GasFields& now = q.now;
   const GasBoundaryState& bs = q.boundary;
@@ -19,6 +21,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   const auto& rAU = momentum.rAU();
   const bool bounded = s.convection == Convection::VanLeer;
   const bool tsi = s.interpolation == Interpolation::TimeStepIndependent;
+  const bool incompressible = s.gas.incompressible();
   gauss_gradient(mesh, now.p, bs.p, gp_);
   // SIMPLEC (Van Doormaal & Raithby 1984): the correction's coefficient V / (a_P - sum
   // |a_nb|) instead of V / a_P, so the pressure needs no under-relaxation. U* is the same.
@@ -48,6 +51,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   const GridMotion& g = q.motion;
   U_.resize(F);
   D_.resize(F);
+  rAtf_.resize(F);
   parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const Eigen::Vector3d& S = mesh.area[f];
@@ -74,6 +78,7 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     U_[f] = U;
     U_[f] -= g.flux[f];
     D_[f] = rAtf * k;
+    rAtf_[f] = rAtf;
   });
   bU_.assign(B, 0.0);
   bD_.assign(B, 0.0);
@@ -88,8 +93,20 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         bU_[f] = Eigen::Vector3d(bs.u[0][f], bs.u[1][f], bs.u[2][f]).dot(S);
         break;
       case FaceFlow::FixedPressure: {
-        const double k = orthogonal_coefficient(S, mesh.boundary_centre[f] - mesh.centre[P]);
-        bU_[f] = Eigen::Vector3d(hbya[0][P], hbya[1][P], hbya[2][P]).dot(S) - rAU[P] * k * (bs.p[f] - now.p[P]);
+        // The face's pressure gradient whole: the difference along d and the cell gradient
+        // across it (the skew part).
+        // The time-step-independent form as on the interior faces, the owner's
+        // coefficients for the face's: the converged flux then depends on neither the
+        // relaxation nor dt (with HbyA it kept rAU times the gradient's error there).
+        const Eigen::Vector3d d = mesh.boundary_centre[f] - mesh.centre[P];
+        const double k = orthogonal_coefficient(S, d);
+        const double dp = k * (bs.p[f] - now.p[P]) + (S - k * d).dot(gp_[P]);
+        if (tsi)
+          bU_[f] = (Eigen::Vector3d(rest_[0][P], rest_[1][P], rest_[2][P]).dot(S) + momentum.c_old()[P] * q.old.bvflux[f] +
+                    momentum.c_old2()[P] * q.old2.bvflux[f] + momentum.c_relax()[P] * q.prev.bvflux[f] - mesh.volume[P] * dp) /
+                   A.diag[P];
+        else
+          bU_[f] = Eigen::Vector3d(hbya[0][P], hbya[1][P], hbya[2][P]).dot(S) - rAU[P] * dp;
         bD_[f] = rAt_[P] * k;
         break;
       }
@@ -100,9 +117,12 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     bU_[f] -= g.bflux[f];
   }
   // Face densities, upwind with the bounded second-order correction.
-  gauss_gradient(mesh, now.rho, bs.rho, grho_);
   rhof_.resize(F);
-  parallel_for(F, [&](std::size_t f) {
+  if (incompressible)
+    std::fill(rhof_.begin(), rhof_.end(), s.gas.constant_density);
+  else
+    gauss_gradient(mesh, now.rho, bs.rho, grho_);
+  if (!incompressible) parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const bool from_owner = U_[f] >= 0;
     const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
@@ -141,59 +161,100 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   // The p' equation: d(psi p')/dt J + sum_f [psi_up U* p'_up - rho_f D_f (p'_N - p'_P)] = -imbalance.
   // Convection of p' (the density change) and diffusion (the velocity change): elliptic
   // at low Mach numbers, hyperbolic at high ones.
-  reset_matrix(mesh, L_);
   auto psi = [&](std::size_t c) { return s.gas.psi(now.T[c]); };
-  parallel_for(F, [&](std::size_t f) {
-    const double Dr = rhof_[f] * D_[f];
-    L_.upper[f] -= Dr;
-    L_.lower[f] -= Dr;
-    if (U_[f] >= 0)
-      L_.lower[f] -= psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
-    else
-      L_.upper[f] += psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
-  });
-  gather_faces(
-      mesh, L_.diag,
-      [&](std::size_t f, double& a) {
-        a += rhof_[f] * D_[f];
-        if (U_[f] < 0) a -= psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
-      },
-      [&](std::size_t f, double& a) {
-        a += rhof_[f] * D_[f];
-        if (U_[f] >= 0) a += psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
-      });
-  for (std::size_t f = 0; f < B; ++f) {
-    const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
-    switch (bs.flow[f]) {
-      case FaceFlow::Closed:
-        break;
-      case FaceFlow::Inflow:
-        L_.diag[P] += bs.dmflux_dp[f];
-        break;
-      case FaceFlow::FixedPressure:
-        L_.diag[P] += brho_[f] * bD_[f] + std::max(bU_[f], 0.0) * psi(P);
-        break;
-      case FaceFlow::Extrapolated:
-        L_.diag[P] += psi(P) * bU_[f];
-        break;
+  // Of a constant density the matrix depends on the momentum matrix alone: PISO's
+  // correctors after the first reuse it, and the multigrid's coarse levels, as they are.
+  const bool same_matrix = incompressible && matrix_of_ == momentum.assemblies();
+  matrix_of_ = momentum.assemblies();
+  if (!same_matrix) {
+    reset_matrix(mesh, L_);
+    parallel_for(F, [&](std::size_t f) {
+      const double Dr = rhof_[f] * D_[f];
+      L_.upper[f] -= Dr;
+      L_.lower[f] -= Dr;
+      if (U_[f] >= 0)
+        L_.lower[f] -= psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
+      else
+        L_.upper[f] += psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
+    });
+    gather_faces(
+        mesh, L_.diag,
+        [&](std::size_t f, double& a) {
+          a += rhof_[f] * D_[f];
+          if (U_[f] < 0) a -= psi(static_cast<std::size_t>(mesh.neighbour[f])) * U_[f];
+        },
+        [&](std::size_t f, double& a) {
+          a += rhof_[f] * D_[f];
+          if (U_[f] >= 0) a += psi(static_cast<std::size_t>(mesh.owner[f])) * U_[f];
+        });
+    for (std::size_t f = 0; f < B; ++f) {
+      const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
+      switch (bs.flow[f]) {
+        case FaceFlow::Closed:
+          break;
+        case FaceFlow::Inflow:
+          L_.diag[P] += bs.dmflux_dp[f];
+          break;
+        case FaceFlow::FixedPressure:
+          L_.diag[P] += brho_[f] * bD_[f] + std::max(bU_[f], 0.0) * psi(P);
+          break;
+        case FaceFlow::Extrapolated:
+          L_.diag[P] += psi(P) * bU_[f];
+          break;
+      }
     }
+    if (!q.time.steady) parallel_for(N, [&](std::size_t c) { L_.diag[c] += q.time.a0 * psi(c) * g.J[c] / q.time.dt_of(c); });
+    // A constant density makes the p' equation a symmetric Laplacian (psi = 0), and in a
+    // closed domain a singular one: its level is then held at cell 0 (p'_0 -> 0).
+    L_.symmetric = incompressible;
+    if (incompressible && std::none_of(bs.flow.begin(), bs.flow.end(), [](FaceFlow x) {
+          return x == FaceFlow::FixedPressure || x == FaceFlow::Extrapolated;
+        }))
+      L_.diag[0] *= 2.0;
   }
-  if (!q.time.steady) parallel_for(N, [&](std::size_t c) { L_.diag[c] += q.time.a0 * psi(c) * g.J[c] / q.time.dt_of(c); });
+  SolverControl control = s.pressure_solver;
+  if (last && s.final_corrector_absolute) control.relative = 0.0;
+  bool reuse = same_matrix;  // the non-orthogonal correctors' solves share the matrix too
+  auto solve = [&](std::vector<double>& x, const std::vector<double>& b) {
+    const bool mg = s.pressure_method == GasSettings::PressureMethod::Multigrid;
+    const std::vector<double>* w = weights_.empty() ? nullptr : &weights_;
+    return incompressible ? (mg ? multigrid_.solve(L_, x, b, control, w, std::exchange(reuse, true)) : solve_pcg_dic(L_, x, b, control))
+                          : (mg ? multigrid_.solve_bicgstab(L_, x, b, control, w) : solve_bicgstab_dilu(L_, x, b, control));
+  };
   pc_.assign(N, 0.0);
-  const auto r = s.pressure_method == GasSettings::PressureMethod::Multigrid
-                     ? multigrid_.solve_bicgstab(L_, pc_, rhs_, s.pressure_solver, weights_.empty() ? nullptr : &weights_)
-                     : solve_bicgstab_dilu(L_, pc_, rhs_, s.pressure_solver);
-  if (!std::isfinite(r.final_residual))
-    throw std::runtime_error("compressible flow solver diverged (pressure-correction residual is not finite): reduce the time step");
+  SolveResult r = solve(pc_, rhs_);
   result.iterations = r.iterations;
+  // Non-orthogonal correctors: the p' equation holds the orthogonal part of the flux
+  // correction only; each corrector adds the rest, R_f (S - k d) . grad p'_f, explicitly
+  // from the last p' and solves again. Without it PISO diverged on a 47-degree grid
+  // whatever the time step (issue 19).
+  nonorth_.assign(F, 0.0);
+  for (int pass = 0; pass < s.non_orthogonal_correctors && std::isfinite(r.final_residual); ++pass) {
+    pb_.resize(B);
+    for (std::size_t f = 0; f < B; ++f)
+      pb_[f] = bs.flow[f] == FaceFlow::FixedPressure ? 0.0 : pc_[static_cast<std::size_t>(mesh.boundary_owner[f])];
+    gauss_gradient(mesh, pc_, pb_, gpc_);
+    parallel_for(F, [&](std::size_t f) {
+      const Eigen::Vector3d& S = mesh.area[f];
+      const Eigen::Vector3d& d = mesh.delta[f];
+      nonorth_[f] = rAtf_[f] * (S - orthogonal_coefficient(S, d) * d).dot(interpolate(mesh, gpc_, f));
+    });
+    b_ = rhs_;  // plus the outflow the explicit part adds: rho_f R_f (S - k d) . grad p'
+    gather_faces(
+        mesh, b_, [&](std::size_t f, double& x) { x -= rhof_[f] * nonorth_[f]; }, [&](std::size_t f, double& x) { x += rhof_[f] * nonorth_[f]; });
+    r = solve(pc_, b_);
+    result.iterations += r.iterations;
+  }
+  if (!std::isfinite(r.final_residual))
+    throw std::runtime_error("flow solver diverged (pressure-correction residual is not finite): reduce the time step");
   // Corrections: the mass fluxes exactly as in the p' equation (so continuity holds to the
   // solver's tolerance), the volume fluxes by their pressure part.
   parallel_for(F, [&](std::size_t f) {
     const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
     const double dp = pc_[n] - pc_[o];
     const double up = U_[f] >= 0 ? psi(o) * pc_[o] : psi(n) * pc_[n];
-    now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp) + up * U_[f];
-    now.vflux[f] = U_[f] + g.flux[f] - D_[f] * dp;  // absolute
+    now.mflux[f] = rhof_[f] * (U_[f] - D_[f] * dp - nonorth_[f]) + up * U_[f];
+    now.vflux[f] = U_[f] + g.flux[f] - D_[f] * dp - nonorth_[f];  // absolute
   });
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);
@@ -219,13 +280,13 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
     }
   }
   // As for the temperature: a pressure below a fifth of its value is held there, and the
-  // solver stops if the step ends so.
+  // solver stops if the step ends so (a gas's; an incompressible fluid's is only relative).
   result.clipped = 0;
   for (std::size_t c = 0; c < N; ++c) {
     if (!std::isfinite(pc_[c]))
       throw std::runtime_error(fmt::format("compressible flow solver: pressure correction not finite in {}", mesh.describe_cell(c)));
     const double p = now.p[c] + relax_pressure * pc_[c];
-    if (p < 0.2 * now.p[c]) {
+    if (!incompressible && p < 0.2 * now.p[c]) {
       if (result.clipped++ == 0) result.clipped_cell = c, result.clipped_value = p;
       pc_[c] = -0.8 * now.p[c] / relax_pressure;
     }

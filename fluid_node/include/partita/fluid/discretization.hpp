@@ -13,8 +13,9 @@
 
 namespace partita::fluid {
 
-// The schemes both flow solvers offer: the convected face value (Central: linear
-// interpolation, unbounded) and the momentum interpolation of the face fluxes.
+// The convected face value (Central: linear interpolation, unbounded; Hybrid: central
+// below a cell Peclet number of 2, upwind above) and the momentum interpolation of the
+// face fluxes.
 enum class Convection { Upwind, Hybrid, VanLeer, Central };
 enum class Interpolation { RhieChow, TimeStepIndependent };
 
@@ -50,11 +51,11 @@ inline double van_leer_correction(double phi_C, double phi_D, const Eigen::Vecto
 enum class ConvectionForm { Conservative, Convective };
 void add_upwind_convection_diffusion(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
                                      LduMatrix& A, ConvectionForm form = ConvectionForm::Conservative);
-// The deferred parts of the same terms for one scalar phi, into its source: the van Leer
-// face value minus the upwind one when `bounded`, and the non-orthogonal part of the
-// diffusion with the interpolated gradient. Boundary faces are the equation's business.
+// The deferred parts of the same terms for one scalar phi, into its source: the face
+// value of `scheme` minus the upwind one, and the non-orthogonal part of the diffusion
+// with the interpolated gradient. Boundary faces are the equation's business.
 void add_deferred_corrections(const FvMesh& mesh, const std::vector<double>& m, const std::vector<double>& gamma,
-                              const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, bool bounded,
+                              const std::vector<double>& phi, const std::vector<Eigen::Vector3d>& grad, Convection scheme,
                               std::vector<double>& source);
 
 // An empty system on the mesh's addressing (cell-parallel products and block DILU).

@@ -1,36 +1,31 @@
 #pragma once
-// Pressure-based finite-volume solver for incompressible laminar flow on moving
-// multi-block structured grids (seed chapter 3; METHOD.md §1-4):
-//  - collocated cell-centred unknowns u, v, w, p; volume fluxes on the faces;
-//  - convection: first-order upwind, hybrid, or bounded second order (van Leer TVD as a
-//    deferred correction on upwind); diffusion with the non-orthogonal cross terms as a
-//    deferred correction (the seed's q_ij, i != j, in the source);
-//  - SIMPLE (steady, or iterated inside each backward-Euler step with under-relaxation)
-//    and PISO with any number of correctors (Issa 1985);
-//  - face fluxes by momentum interpolation: Rhie-Chow, or the time-step-independent
-//    variant (METHOD.md §2, seed eq. 3-67), which also removes the dependence on the
-//    velocity under-relaxation factor;
-//  - moving grids: cell volumes J advanced by the geometric conservation law with the
-//    seed's four schemes (METHOD.md §4), or taken from the new grid (no GCL, for tests).
+// Incompressible laminar flow on moving multi-block structured grids (seed chapter 3;
+// METHOD.md §1-4) as the compressible solver's constant-density case: the same
+// momentum equation (convection upwind, hybrid, central or bounded second order as a
+// deferred correction; diffusion with the non-orthogonal cross terms deferred, the seed's
+// q_ij), the same pressure correction (psi = 0: a symmetric Laplacian), the same momentum
+// interpolation (Rhie-Chow or the time-step-independent variant, seed eq. 3-67), the
+// same boundary conditions and GCL schemes (METHOD.md §4). SIMPLE iterates each step to
+// convergence with under-relaxation; PISO is one outer iteration with several
+// correctors (Issa 1985).
 #include <Eigen/Dense>
 
-#include <array>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "partita/fluid/compressible/gas_solver.hpp"
 #include "partita/fluid/discretization.hpp"
 #include "partita/fluid/fv_mesh.hpp"
 #include "partita/fluid/grid_motion.hpp"
 #include "partita/fluid/ldu.hpp"
-#include "partita/fluid/multigrid.hpp"
 #include "partita/grid/grid.hpp"
 
 namespace partita::fluid {
 
 enum class Algorithm { Simple, Piso };
-enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle
+enum class PressureSolver { Pcg, Multigrid };  // PCG with DIC, or with the AMG V-cycle (the correction is symmetric)
 // The pressure on a wall face for forces and published pressures: the wall cell's own
 // (OpenFOAM's zero-gradient wall), or carried along the wall to the face centre by the
 // cell gradient, bounded by the cell's neighbours (zero normal gradient, as at the
@@ -49,7 +44,7 @@ struct FlowSettings {
   Algorithm algorithm = Algorithm::Simple;
   int piso_correctors = 4;
   int outer_iterations = 100;          // SIMPLE iterations per time step (at most)
-  double outer_tolerance = 1e-6;       // on the normalized momentum and pressure residuals
+  double outer_tolerance = 1e-6;       // on the normalized momentum residual and mass imbalance (StepStats)
   double relax_velocity = 0.7, relax_pressure = 0.3;  // SIMPLE only
   bool consistent = false;             // SIMPLEC (Van Doormaal & Raithby): use relax_pressure 1
   Convection convection = Convection::VanLeer;
@@ -60,7 +55,7 @@ struct FlowSettings {
   SolverControl momentum_solver{1e-12, 0.01, 200};
   PressureSolver pressure_method = PressureSolver::Multigrid;
   int threads = 1;  // OpenMP threads of the linear solvers, the momentum assembly and the cell and face loops; results do not depend on it
-  SolverControl pressure_solver{1e-10, 0.01, 2000};  // the last PISO corrector ignores `relative`
+  SolverControl pressure_solver{1e-10, 0.01, 2000};  // of the pressure correction; the last PISO corrector ignores `relative`
   // By patch name, or by kind ("far-field", "inlet", ...) for every patch of that kind
   // without an entry of its own.
   std::map<std::string, PatchValue> patches;
@@ -75,7 +70,10 @@ int non_orthogonal_correctors_for(double worst_degrees);
 
 struct StepStats {
   int iterations = 0;                    // SIMPLE outer iterations, or 1 for PISO
-  double momentum_residual = 0, pressure_residual = 0;  // initial normalized residuals of the last iteration
+  // Of the last outer iteration, before its solves: the momentum equations' normalized
+  // residual, and the mass imbalance of the predicted face fluxes, sum |imbalance| / sum
+  // (rho J / dt + sum |m|) (the compressible solver's continuity measure).
+  double momentum_residual = 0, pressure_residual = 0;
   double continuity_error = 0;           // sum |div(flux)| / sum |flux| after the step
   double courant = 0;                    // largest cell Courant number
   std::size_t courant_cell = 0;          // where it is
@@ -83,6 +81,10 @@ struct StepStats {
   bool converged = false;
 };
 
+// The incompressible flow solver: the compressible GasSolver's equations of a constant
+// density (Gas::incompressible) — the same momentum, pressure-correction, boundary and
+// GCL units, with psi = 0 and no energy equation — behind the incompressible API and
+// settings (SIMPLE outer iterations or PISO correctors; pressure relative to a reference).
 class FlowSolver {
  public:
   FlowSolver(const grid::Grid& grid, FlowSettings settings);
@@ -99,13 +101,14 @@ class FlowSolver {
   // `each`, if given, sees every iteration's residuals (progress reports).
   StepStats solve_steady(int max_iterations, double tolerance, const std::function<void(const StepStats&)>& each = {});
 
-  const FvMesh& mesh() const { return mesh_; }
+  const FvMesh& mesh() const { return gas_.mesh(); }
   const FlowSettings& settings() const { return settings_; }
-  Eigen::Vector3d velocity(std::size_t cell) const { return {u_[0][cell], u_[1][cell], u_[2][cell]}; }
-  double pressure(std::size_t cell) const { return p_[cell]; }
-  const std::vector<double>& pressure() const { return p_; }
-  const std::vector<double>& flux() const { return flux_; }
-  const std::vector<double>& volumes() const { return motion_.J; }
+  const GasSolver& equations() const { return gas_; }
+  Eigen::Vector3d velocity(std::size_t cell) const { return gas_.velocity(cell); }
+  double pressure(std::size_t cell) const { return gas_.fields().p[cell]; }
+  const std::vector<double>& pressure() const { return gas_.fields().p; }
+  const std::vector<double>& flux() const { return gas_.fields().vflux; }  // volume flux u . S of the interior faces
+  const std::vector<double>& volumes() const { return gas_.volumes(); }
   // Pressure and viscous force of the fluid on a patch [N] (p is the static pressure, not
   // divided by the density; viscosity is the dynamic viscosity).
   Eigen::Vector3d patch_force(const std::string& patch) const;
@@ -113,7 +116,7 @@ class FlowSolver {
   // Largest cell diffusion number nu dt sum_f |S|^2/(S.d) / V (METHOD.md §9).
   double diffusion_number(double dt) const;
   // Largest cell Courant number 0.5 dt sum_f |F_f| / J of the current fluxes.
-  double courant_number(double dt, std::size_t* where = nullptr) const { return courant(dt, where); }
+  double courant_number(double dt, std::size_t* where = nullptr) const { return gas_.courant_number(dt, false, where); }
   // Pressure at the faces of a patch, in face order (at walls and lids: wall_pressure's).
   std::vector<double> patch_pressure(const std::string& patch) const;
 
@@ -121,80 +124,16 @@ class FlowSolver {
   // finite, else the fastest one.
   std::size_t divergence_cell() const;
 
-  std::vector<std::uint8_t> save_state() const;
-  void restore_state(const std::vector<std::uint8_t>& state);
+  std::vector<std::uint8_t> save_state() const { return gas_.save_state(); }
+  void restore_state(const std::vector<std::uint8_t>& state) { gas_.restore_state(state); }
 
  private:
-  std::map<std::size_t, std::vector<Eigen::Vector3d>> face_velocity_;  // set_patch_velocity's, by patch index
-  // The time-integration state a checkpoint holds, for both save_state (const) and
-  // restore_state: the current and previous levels (the one before is shifted in from
-  // them at the next step), and what BDF2 and the second-order GCL schemes keep of the
-  // step before: the previous face areas, the grid before, the half-step grid fluxes.
-  template <typename Self>
-  static auto checkpoint_fields(Self& s) {
-    return std::vector{&s.u_[0],        &s.u_[1],           &s.u_[2],  &s.u_old_[0], &s.u_old_[1],
-                       &s.u_old_[2],     &s.p_,              &s.motion_.J, &s.motion_.J_old, &s.flux_,
-                       &s.flux_old_,     &s.bflux_,          &s.motion_.half_old, &s.motion_.bhalf_old};
-  }
-  template <typename Self>
-  static auto checkpoint_vectors(Self& s) {
-    return std::vector{&s.area_old_, &s.motion_.points_old2};
-  }
-  void move_grid(double dt, const grid::Grid& grid);
-  void update_boundary_values();
-  void gradient(const std::vector<double>& phi, const std::vector<double>& boundary, std::vector<Eigen::Vector3d>& g) const;
-  void assemble_momentum(double dt, bool relax);
-  double solve_momentum();
-  void refresh_slip_sources();
-  // One pressure solution from the current momentum matrix; corrects flux, u and p.
-  double correct_pressure(double dt, bool relax, int& linear_iterations, bool final = false);
-  void assemble_pressure_matrix(const std::vector<double>& rA, const std::vector<double>& rAf);
-  void compute_hbya();
+  StepStats stats(const GasStepStats& s, double dt) const;
   double continuity_error() const;
-  double courant(double dt, std::size_t* where = nullptr) const;
-  bool transient() const { return !steady_; }
-  bool second_order() const { return motion_.second_order(); }
+  const Patch& patch(const std::string& name) const;
 
-  FvMesh mesh_;
   FlowSettings settings_;
-  GridMotion motion_;  // grid fluxes and the GCL volumes J
-  bool steady_ = false;
-  std::size_t steps_ = 0;
-  // Fields (cells) and their previous time levels.
-  std::array<std::vector<double>, 3> u_, u_old_, u_old2_, u_prev_, hbya_;
-  std::vector<double> p_, p_prev_;
-  // Face fluxes: absolute volume flux u.S (interior and boundary), grid flux G.
-  std::vector<double> flux_, flux_old_, flux_old2_, flux_prev_, bflux_;
-  std::vector<Eigen::Vector3d> area_old_, area_old2_;
-  // Boundary values per boundary face.
-  std::array<std::vector<double>, 3> ub_;
-  std::vector<double> pb_;
-  std::vector<char> fixed_pressure_;    // boundary face has a prescribed pressure (outlet)
-  // Momentum system: shared matrix, sources without / with the pressure gradient.
-  LduMatrix A_;
-  Multigrid multigrid_;  // the pressure hierarchy, built at the first solve
-  std::vector<double> agglomeration_weights_;  // what it pairs cells by: fixed at construction
-  // Work arrays of the pressure correction and momentum solve, kept between calls.
-  struct Work {
-    std::vector<double> phi, rAUf, c1, c2, cr, rA, rAf, rowsum, bphi, coef, rhs, bcoef, p_new, phi_star, b;
-    std::vector<Eigen::Vector3d> gradient;
-    std::array<std::vector<double>, 3> rest;
-    LduMatrix laplacian;
-  } work_;
-  std::array<std::vector<double>, 3> source_;
-  std::vector<double> rAU_;  // V / a_P
-  // Symmetry and slip faces of the assembled momentum system: their coefficient and the
-  // boundary velocity the source holds (refresh_slip_sources).
-  std::vector<std::size_t> slip_faces_;
-  std::vector<double> slip_coefficient_;
-  std::array<std::vector<double>, 3> slip_velocity_;
-  double time_coefficient_ = 0, time_coefficient_old_ = 0;  // rho J^n / dt weights of the levels n, n-1
-  bool have_old2_ = false;
-  double last_dt_ = 0;  // of the step before (0: none known): BDF2 and the GCL reach back only over equal steps
-  bool pressure_matrix_current_ = false;  // work_.laplacian belongs to the current momentum matrix
-  // The grid moved in this step or the last: old fluxes are carried to the new face areas.
-  bool grid_moved_ = false;
-  bool moved_last_step_ = false;
+  GasSolver gas_;
 };
 
 }  // namespace partita::fluid

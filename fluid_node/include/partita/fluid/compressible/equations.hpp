@@ -44,6 +44,8 @@ class MomentumEquation {
   void update_hbya(const FvMesh& mesh, const GasFields& now);
 
   const LduMatrix& matrix() const { return A_; }
+  // Counts the assemblies: equal counts, the same matrix (PISO's correctors share one).
+  std::size_t assemblies() const { return assemblies_; }
   const std::array<std::vector<double>, 3>& hbya() const { return hbya_; }
   const std::vector<double>& rAU() const { return rAU_; }  // V / a_P
   // The parts of a_P HbyA that hold the old time levels and the relaxation: coefficient
@@ -60,6 +62,7 @@ class MomentumEquation {
   std::array<std::vector<Eigen::Vector3d>, 3> grad_;
   std::vector<Eigen::Vector3d> gp_, stress_;  // stress_: the explicit part of the viscous stress per face
   std::vector<double> mu_face_;
+  std::size_t assemblies_ = 0;
 };
 
 struct CorrectionResult {
@@ -78,14 +81,16 @@ class PressureCorrection {
   // One correction: face fluxes from the momentum interpolation with the current p, the
   // mass imbalance, the p' equation, and the corrected p (relaxed by `relax`), u, rho and
   // face mass fluxes.
+  // `last`: the last corrector of a PISO step (settings' final_corrector_absolute).
   CorrectionResult correct(const FvMesh& mesh, const GasSettings& s, const GasLevels& q, const MomentumEquation& momentum,
-                           double relax_pressure, double relax_velocity);
+                           double relax_pressure, double relax_velocity, bool last = false);
 
  private:
   LduMatrix L_;
   Multigrid multigrid_;
+  std::size_t matrix_of_ = 0;  // the momentum assembly L_ was built from (0: none)
   std::vector<double> weights_;
-  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pb_, rAt_, diag_t_, scale_;
+  std::vector<double> U_, bU_, rhof_, brho_, D_, bD_, rhs_, pc_, pb_, rAt_, rAtf_, diag_t_, scale_, nonorth_, b_;
   std::vector<Eigen::Vector3d> gp_, grho_, gpc_;
   std::array<std::vector<double>, 3> rest_;
 };

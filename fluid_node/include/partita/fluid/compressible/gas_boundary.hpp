@@ -30,6 +30,7 @@ class GasBoundary {
   std::vector<std::vector<GasPatchValue>> face_values_;  // per patch: per face, or empty (values_)
   std::vector<char> no_slip_;             // per patch
   mutable std::vector<Eigen::Vector3d> gp_, gT_;  // work: cell gradients of p and T
+  mutable std::vector<double> p_face_, T_face_;    // work: p and T carried to the faces
 };
 
 }  // namespace partita::fluid

@@ -1,5 +1,5 @@
 #pragma once
-// What the compressible solver's equations share: its settings, the cell and face fields
+// What the flow solver's equations share: its settings, the cell and face fields
 // of one time level, the boundary-face state the conditions produce each outer iteration,
 // and the time derivative's coefficients.
 #include <Eigen/Dense>
@@ -59,13 +59,19 @@ struct GasSettings {
   // relaxation (with plain SIMPLE, relax_pressure about 0.3). On the nozzle it marches at
   // acoustic Courant numbers of 100-500 where SIMPLE diverged above 20.
   bool consistent = true;
-  Convection convection = Convection::VanLeer;  // of momentum, energy and the face density: Upwind or VanLeer
+  Convection convection = Convection::VanLeer;  // of momentum, energy and the face density: Upwind or VanLeer (any, of a constant density)
   Interpolation interpolation = Interpolation::TimeStepIndependent;
   TimeScheme time_scheme = TimeScheme::BackwardEuler;
   // Moving grids: the GCL scheme (METHOD.md §4); a first-order one with backward Euler, a
   // second-order one with BDF2 (the constructor checks).
   Gcl gcl = Gcl::FirstOrderImplicit;
   SolverControl momentum_solver{1e-14, 1e-3, 200}, energy_solver{1e-14, 1e-3, 200}, pressure_solver{1e-14, 1e-4, 1000};
+  // PISO (one outer iteration): the last corrector's pressure solve to the absolute
+  // tolerance, ignoring `relative`, so that the step ends with continuity met.
+  bool final_corrector_absolute = false;
+  // Extra pressure-correction solves per correction with the non-orthogonal part of the
+  // flux correction explicit (pressure_correction.cpp).
+  int non_orthogonal_correctors = 0;
   // The pressure correction's linear solver: BiCGStab preconditioned by DILU, or by the
   // algebraic multigrid V-cycle (multigrid.hpp).
   enum class PressureMethod { Dilu, Multigrid } pressure_method = PressureMethod::Dilu;

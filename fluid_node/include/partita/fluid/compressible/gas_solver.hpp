@@ -4,11 +4,12 @@
 // multi-block structured grids, cell-centred and collocated. Each time step (backward
 // Euler or BDF2) iterates momentum, pressure correction(s) and energy to convergence, so
 // the step is set by the physics, not by a Courant number; one outer iteration with
-// several correctors is PISO. The incompressible FlowSolver shares its mesh, gradients,
-// convection and diffusion pieces and linear solvers.
+// several correctors is PISO. Of a constant density (Gas::incompressible) the same
+// equations are incompressible flow: the FlowSolver is that case.
 #include <Eigen/Dense>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,10 @@ class GasSolver {
   GasSolver(const grid::Grid& grid, GasSettings settings);
 
   void set_uniform(const Eigen::Vector3d& velocity, double pressure, double temperature);
-  // Initial state from a function of the cell centre (face fluxes interpolated from it).
+  // Initial state from a function of the cell centre, or of the cell's index (face fluxes
+  // interpolated from it).
   void set_state(const std::function<GasCellState(const Eigen::Vector3d&)>& field);
+  void set_cells(const std::function<GasCellState(std::size_t)>& field);
   // One time step of size dt; with new_grid the grid moves to it during the step.
   GasStepStats step(double dt, const grid::Grid* new_grid = nullptr);
   // The values of each face of a patch (face order) in place of its one value, from the
@@ -51,8 +54,8 @@ class GasSolver {
   // is not a time step: the first time step after it starts a new history (backward Euler).
   GasStepStats local_pseudo_step(double courant);
   // Steady: no time derivative, SIMPLE with the settings' relaxation until the residuals
-  // fall below tolerance.
-  GasStepStats solve_steady(int max_iterations, double tolerance);
+  // fall below tolerance; `each`, if given, sees every iteration's residuals.
+  GasStepStats solve_steady(int max_iterations, double tolerance, const std::function<void(const GasStepStats&)>& each = {});
 
   const FvMesh& mesh() const { return mesh_; }
   const GasFields& fields() const { return now_; }
@@ -62,6 +65,10 @@ class GasSolver {
   void set_outer_iterations(int max_iterations, double tolerance) {
     settings_.outer_iterations = max_iterations;
     settings_.outer_tolerance = tolerance;
+  }
+  void set_non_orthogonal_correctors(int n) {
+    if (n < 0) throw std::runtime_error("flow solver: non-orthogonal correctors must not be negative");
+    settings_.non_orthogonal_correctors = n;
   }
   Eigen::Vector3d velocity(std::size_t cell) const { return now_.velocity(cell); }
   double mach(std::size_t cell) const;
@@ -83,7 +90,7 @@ class GasSolver {
   void restore_state(const std::vector<std::uint8_t>& state);
 
  private:
-  GasStepStats iterate(int max_outer, double tolerance, bool simple);
+  GasStepStats iterate(int max_outer, double tolerance, bool simple, const std::function<void(const GasStepStats&)>& each = {});
   template <typename Self>
   static auto checkpoint_vectors(Self& s) {
     std::vector<decltype(&s.now_.p)> v;
