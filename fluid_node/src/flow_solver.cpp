@@ -86,7 +86,7 @@ void FlowSolver::set_patch_velocity(const std::string& name, std::vector<Eigen::
   gas_.set_patch_values(name, std::move(values));
 }
 
-StepStats FlowSolver::stats(const GasStepStats& g, double dt) const {
+StepStats FlowSolver::stats(const GasStepStats& g) const {
   StepStats s;
   s.iterations = g.iterations;
   s.momentum_residual = g.momentum_residual;
@@ -94,11 +94,12 @@ StepStats FlowSolver::stats(const GasStepStats& g, double dt) const {
   s.pressure_iterations = g.pressure_iterations;
   s.converged = g.converged || settings_.algorithm == Algorithm::Piso;
   s.continuity_error = continuity_error();
-  if (dt > 0) s.courant = courant_number(dt, &s.courant_cell);
+  s.courant = g.courant;  // (0 for a steady solve)
+  s.courant_cell = g.courant_cell;
   return s;
 }
 
-StepStats FlowSolver::step(double dt, const grid::Grid* new_grid) { return stats(gas_.step(dt, new_grid), dt); }
+StepStats FlowSolver::step(double dt, const grid::Grid* new_grid) { return stats(gas_.step(dt, new_grid)); }
 
 StepStats FlowSolver::solve_steady(int max_iterations, double tolerance, const std::function<void(const StepStats&)>& each) {
   const GasStepStats g = gas_.solve_steady(max_iterations, tolerance, [&](const GasStepStats& it) {
@@ -109,7 +110,7 @@ StepStats FlowSolver::solve_steady(int max_iterations, double tolerance, const s
     s.pressure_residual = it.continuity;
     each(s);
   });
-  return stats(g, 0.0);
+  return stats(g);
 }
 
 std::size_t FlowSolver::divergence_cell() const {

@@ -94,7 +94,7 @@ void GasBoundaryState::resize(std::size_t B) {
   for (auto& c : u) c.assign(B, 0.0);
 }
 
-GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : settings_(&settings) {
+GasBoundary::GasBoundary(const FvMesh& mesh, const GasSettings& settings) : gas_(settings.gas) {
   for (const auto& patch : mesh.patches) {
     auto it = settings.patches.find(patch.name);
     if (it == settings.patches.end()) it = settings.patches.find(grid::boundary_name(patch.kind));
@@ -142,7 +142,7 @@ void GasBoundary::set_face_values(const FvMesh& mesh, std::size_t pi, std::vecto
     const bool needs_p = c == GasCondition::FarField || c == GasCondition::TotalInlet || c == GasCondition::SupersonicInlet ||
                          c == GasCondition::StaticOutlet;
     const bool needs_T = needs_value(c) && c != GasCondition::StaticOutlet;
-    if (!settings_->gas.incompressible() && ((needs_p && !(values[i].pressure > 0)) || (needs_T && !(values[i].temperature > 0))))
+    if (!gas_.incompressible() && ((needs_p && !(values[i].pressure > 0)) || (needs_T && !(values[i].temperature > 0))))
       throw std::runtime_error(fmt::format("compressible flow solver: patch '{}' ({}) at ({:g}, {:g}, {:g}): pressure {:g} and "
                                            "temperature {:g} of its profile must be positive",
                                            patch.name, gas_condition_name(c), x.x(), x.y(), x.z(), values[i].pressure,
@@ -153,7 +153,7 @@ void GasBoundary::set_face_values(const FvMesh& mesh, std::size_t pi, std::vecto
 }
 
 void GasBoundary::update(const FvMesh& mesh, const GasFields& q, const GridMotion& motion, GasBoundaryState& b) const {
-  const Gas& gas = settings_->gas;
+  const Gas& gas = gas_;
   const double g = gas.gamma, cp = gas.cp();
   const std::size_t B = mesh.boundary_faces();
   // Pressure and temperature carried from the cell centre to the face centre by the cell

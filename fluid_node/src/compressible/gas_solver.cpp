@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "partita/coupling/state_io.hpp"
@@ -61,6 +62,7 @@ void GasSolver::set_cells(const std::function<GasCellState(std::size_t)>& field)
   }
   start_boundary();
   steps_ = 0;
+  fresh_ = true;
 }
 
 void GasSolver::start_boundary() {
@@ -81,11 +83,11 @@ void GasSolver::start_boundary() {
 void GasSolver::set_patch_values(const std::string& name, std::vector<GasPatchValue> per_face) {
   const Patch& p = patch(name);
   boundary_.set_face_values(mesh_, static_cast<std::size_t>(&p - mesh_.patches.data()), std::move(per_face));
-  // Before the first step the initial boundary state is built again with them, as
-  // set_state built it with the patch's stand-in value; later the outer iterations take
+  // Before any solve the initial boundary state is built again with them, as
+  // set_state built it with the patch's stand-in value; after one (a step, a steady start) the outer iterations take
   // them up (a refresh here would change a restarted run's state: the boundary update
   // starts from the last one's face values).
-  if (steps_ == 0) start_boundary();
+  if (fresh_) start_boundary();
 }
 
 void GasSolver::refresh_boundary() { boundary_.update(mesh_, now_, motion_, bstate_); }
@@ -114,6 +116,7 @@ GasStepStats GasSolver::iterate(int max_outer, double tolerance, bool simple, co
   const double au = simple ? settings_.relax_velocity : 1.0, ap = simple ? settings_.relax_pressure : 1.0,
                ae = simple ? settings_.relax_energy : 1.0;
   const GasLevels levels{now_, old_, old2_, prev_, bstate_, time_, motion_};
+  fresh_ = false;
   GasStepStats s;
   CorrectionResult last;
   for (s.iterations = 1; s.iterations <= max_outer; ++s.iterations) {
@@ -167,7 +170,7 @@ GasStepStats GasSolver::step(double dt, const grid::Grid* new_grid) {
   GasStepStats s = iterate(settings_.outer_iterations, settings_.outer_tolerance, settings_.outer_iterations > 1);
   ++steps_;
   s.courant = courant_number(dt, false, &s.courant_cell);
-  s.acoustic_courant = courant_number(dt, true);
+  s.acoustic_courant = settings_.gas.incompressible() ? std::numeric_limits<double>::infinity() : courant_number(dt, true);
   return s;
 }
 
@@ -251,9 +254,10 @@ double GasSolver::courant_number(double dt, bool acoustic, std::size_t* where) c
   double c = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const double ci = 0.5 * out[i] * dt / motion_.J[i];
-    if (ci > c) {
+    if (ci > c || !std::isfinite(ci)) {  // a diverged cell is the answer, and where it is
       c = ci;
       if (where) *where = i;
+      if (!std::isfinite(ci)) break;
     }
   }
   return c;
@@ -322,6 +326,7 @@ void GasSolver::restore_state(const std::vector<std::uint8_t>& bytes) {
   last_dt_ = r.at_end() ? 0.0 : r.f64();  // (absent in checkpoints before it was kept)
   if (!r.at_end()) throw std::runtime_error("compressible flow solver checkpoint: wrong size");
   if (pts != mesh_.points) mesh_.update_geometry(pts);
+  fresh_ = false;
   // The rest of the boundary state follows from these at the next step's first update.
 }
 

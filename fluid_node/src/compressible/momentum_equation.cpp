@@ -47,8 +47,11 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
       source_[k][i] = deferred_[k][i];
     });
   }
-  if (!s.inviscid) {
-    // The rest of the Newtonian stress, mu (grad u^T - 2/3 div u I) . S, explicit.
+  // The rest of the Newtonian stress, mu (grad u^T - 2/3 div u I) . S, explicit. Of a
+  // constant density and viscosity it is mu grad(div u) / 3, zero by continuity: left out,
+  // as incompressible solvers do (its face loop was a tenth of a PISO step).
+  const bool full_stress = !s.inviscid && !(s.gas.incompressible() && s.gas.law == ViscosityLaw::Constant);
+  if (full_stress) {
     stress_.resize(F);
     parallel_for(F, [&](std::size_t f) {
       Eigen::Matrix3d G;
@@ -81,7 +84,7 @@ void MomentumEquation::assemble(const FvMesh& mesh, const GasSettings& s, const 
     // mu du/dy |S| unbalanced, a transverse force (a parabolic channel's end cells 2-4 %
     // off the parabola); with it an outlet is du/dn = 0 as in the incompressible
     // solver's Laplacian form.
-    if (q.boundary.flow[f] != FaceFlow::Closed || q.boundary.no_slip[f]) {
+    if (full_stress && (q.boundary.flow[f] != FaceFlow::Closed || q.boundary.no_slip[f])) {
       Eigen::Matrix3d G;
       for (int c = 0; c < 3; ++c) G.row(c) = grad_[static_cast<std::size_t>(c)][P].transpose();
       const Eigen::Vector3d rest = mu * (G.transpose() - 2.0 / 3.0 * G.trace() * Eigen::Matrix3d::Identity()) * S;

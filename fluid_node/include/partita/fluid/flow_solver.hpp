@@ -128,7 +128,7 @@ class FlowSolver {
   void restore_state(const std::vector<std::uint8_t>& state) { gas_.restore_state(state); }
 
  private:
-  StepStats stats(const GasStepStats& s, double dt) const;
+  StepStats stats(const GasStepStats& s) const;
   double continuity_error() const;
   const Patch& patch(const std::string& name) const;
 

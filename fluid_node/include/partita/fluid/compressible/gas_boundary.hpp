@@ -24,7 +24,7 @@ class GasBoundary {
   void set_face_values(const FvMesh& mesh, std::size_t patch, std::vector<GasPatchValue> values);
 
  private:
-  const GasSettings* settings_;
+  Gas gas_;  // a copy: a copied solver's boundary must not read the original's settings
   std::vector<GasCondition> conditions_;  // per patch, Default resolved
   std::vector<GasPatchValue> values_;     // per patch
   std::vector<std::vector<GasPatchValue>> face_values_;  // per patch: per face, or empty (values_)

@@ -126,6 +126,7 @@ class GasSolver {
   // A step of the same size before this one (a restart may change dt: then one backward-Euler step).
   bool history(double dt) const { return steps_ > 0 && (last_dt_ == 0 || last_dt_ == dt); }
   double last_dt_ = 0;  // of the step before (0: none known): BDF2 and the GCL reach back only over equal steps
+  bool fresh_ = true;   // the state is set_state's, no solve since: profiles rebuild its boundary state
 };
 
 }  // namespace partita::fluid
