@@ -21,8 +21,8 @@ GasSettings constant_density_settings(const FlowSettings& f) {
   g.outer_tolerance = f.outer_tolerance;
   g.relax_velocity = f.relax_velocity;
   g.relax_pressure = f.relax_pressure;
-  // The deferred correction taken whole each outer iteration: the incompressible cases
-  // converge so, and the under-relaxed one (for the transonic wing) slows them.
+  // The deferred correction taken whole each outer iteration, as the incompressible
+  // solver always did (the relaxed form is the transonic wing's, docs/fluid.md).
   g.relax_deferred = 1.0;
   g.extrapolate = false;  // PISO's one outer iteration starts from q^n
   g.consistent = f.consistent;

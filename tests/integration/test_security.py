@@ -40,7 +40,9 @@ def keys(folder, *args):
 class Security(unittest.TestCase):
     def test_a_secure_run_matches_the_plain_one_and_keeps_intruders_out(self):
         tmp = h.workdir("secure")
-        case = h.write_case(tmp, h.oscillator_case(time={"dt": 0.001, "steps": 4000}))
+        # Long enough (about 20 s on an idle machine, 0.002 s a step) to outlast the two
+        # intruders' 4-s waits: at 4 000 steps a clean-clone CI saw it end before them.
+        case = h.write_case(tmp, h.oscillator_case(time={"dt": 0.001, "steps": 10000}))
         site, other = os.path.join(tmp, "keys"), os.path.join(tmp, "other-keys")
         said = keys(site, "--case", case)
         self.assertIn("coordinator, fluid, structure", said)
