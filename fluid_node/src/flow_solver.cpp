@@ -60,13 +60,6 @@ FlowSolver::FlowSolver(const grid::Grid& grid, FlowSettings settings)
   set_uniform(Eigen::Vector3d::Zero(), 0.0);  // at rest until told otherwise
 }
 
-const Patch& FlowSolver::patch(const std::string& name) const {
-  const auto& patches = mesh().patches;
-  const auto it = std::find_if(patches.begin(), patches.end(), [&](const Patch& p) { return p.name == name; });
-  if (it == patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
-  return *it;
-}
-
 void FlowSolver::set_uniform(const Eigen::Vector3d& v, double p) { gas_.set_uniform(v, p, 0.0); }
 
 void FlowSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& field) {
@@ -75,7 +68,7 @@ void FlowSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::V
 }
 
 void FlowSolver::set_patch_velocity(const std::string& name, std::vector<Eigen::Vector3d> per_face) {
-  const Patch& p = patch(name);
+  const Patch& p = gas_.patch(name);
   if (per_face.size() != p.size)
     throw std::runtime_error(fmt::format("flow solver: patch '{}' has {} faces, {} velocities given", name, p.size, per_face.size()));
   auto it = settings_.patches.find(name);
@@ -144,7 +137,7 @@ double FlowSolver::continuity_error() const {
 }
 
 std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
-  const Patch& p = patch(name);
+  const Patch& p = gas_.patch(name);
   std::vector<double> out = gas_.patch_pressure(name);
   const bool wall = p.kind == Boundary::Wall || p.kind == Boundary::Lid;
   if (wall && settings_.wall_pressure == WallPressure::Cell)
@@ -153,10 +146,16 @@ std::vector<double> FlowSolver::patch_pressure(const std::string& name) const {
 }
 
 std::vector<Eigen::Vector3d> FlowSolver::face_forces(const std::string& name) const {
-  const Patch& p = patch(name);
+  const Patch& p = gas_.patch(name);
   std::vector<Eigen::Vector3d> out = gas_.face_forces(name);
-  const std::vector<double> given = patch_pressure(name), faces = gas_.patch_pressure(name);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] += (given[i] - faces[i]) * mesh().boundary_area[p.start + i];
+  const bool wall = p.kind == Boundary::Wall || p.kind == Boundary::Lid;
+  if (!wall || settings_.wall_pressure != WallPressure::Cell) return out;
+  // The pressure part with the wall cell's own pressure instead of the face's.
+  const std::vector<double> faces = gas_.patch_pressure(name);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const std::size_t f = p.start + i;
+    out[i] += (pressure(static_cast<std::size_t>(mesh().boundary_owner[f])) - faces[i]) * mesh().boundary_area[f];
+  }
   return out;
 }
 

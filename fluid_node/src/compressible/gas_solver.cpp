@@ -265,7 +265,7 @@ double GasSolver::courant_number(double dt, bool acoustic, std::size_t* where) c
 
 const Patch& GasSolver::patch(const std::string& name) const {
   const auto it = std::find_if(mesh_.patches.begin(), mesh_.patches.end(), [&](const Patch& p) { return p.name == name; });
-  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("compressible flow solver: no patch '{}'", name));
+  if (it == mesh_.patches.end()) throw std::runtime_error(fmt::format("flow solver: no patch '{}'", name));
   return *it;
 }
 

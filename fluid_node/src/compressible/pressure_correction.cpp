@@ -93,11 +93,10 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
         bU_[f] = Eigen::Vector3d(bs.u[0][f], bs.u[1][f], bs.u[2][f]).dot(S);
         break;
       case FaceFlow::FixedPressure: {
-        // The face's pressure gradient whole: the difference along d and the cell gradient
-        // across it (the skew part).
-        // The time-step-independent form as on the interior faces, the owner's
-        // coefficients for the face's: the converged flux then depends on neither the
-        // relaxation nor dt (with HbyA it kept rAU times the gradient's error there).
+        // The face's whole pressure gradient (the difference along d, the cell gradient's
+        // skew part) and, with the time-step-independent interpolation, its form on the
+        // interior faces with the owner's coefficients: the converged flux then depends on
+        // neither the relaxation nor dt (with HbyA it kept rAU times the gradient's error).
         const Eigen::Vector3d d = mesh.boundary_centre[f] - mesh.centre[P];
         const double k = orthogonal_coefficient(S, d);
         const double dp = k * (bs.p[f] - now.p[P]) + (S - k * d).dot(gp_[P]);
@@ -118,17 +117,18 @@ CorrectionResult PressureCorrection::correct(const FvMesh& mesh, const GasSettin
   }
   // Face densities, upwind with the bounded second-order correction.
   rhof_.resize(F);
-  if (incompressible)
+  if (incompressible) {
     std::fill(rhof_.begin(), rhof_.end(), s.gas.constant_density);
-  else
+  } else {
     gauss_gradient(mesh, now.rho, bs.rho, grho_);
-  if (!incompressible) parallel_for(F, [&](std::size_t f) {
-    const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
-    const bool from_owner = U_[f] >= 0;
-    const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
-    const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
-    rhof_[f] = now.rho[C] + (bounded ? van_leer_correction(now.rho[C], now.rho[Dn], grho_[C], dCD) : 0.0);
-  });
+    parallel_for(F, [&](std::size_t f) {
+      const auto o = static_cast<std::size_t>(mesh.owner[f]), n = static_cast<std::size_t>(mesh.neighbour[f]);
+      const bool from_owner = U_[f] >= 0;
+      const std::size_t C = from_owner ? o : n, Dn = from_owner ? n : o;
+      const Eigen::Vector3d dCD = from_owner ? mesh.delta[f] : Eigen::Vector3d(-mesh.delta[f]);
+      rhof_[f] = now.rho[C] + (bounded ? van_leer_correction(now.rho[C], now.rho[Dn], grho_[C], dCD) : 0.0);
+    });
+  }
   brho_.resize(B);
   for (std::size_t f = 0; f < B; ++f) {
     const auto P = static_cast<std::size_t>(mesh.boundary_owner[f]);

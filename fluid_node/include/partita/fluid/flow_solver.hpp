@@ -103,7 +103,6 @@ class FlowSolver {
 
   const FvMesh& mesh() const { return gas_.mesh(); }
   const FlowSettings& settings() const { return settings_; }
-  const GasSolver& equations() const { return gas_; }
   Eigen::Vector3d velocity(std::size_t cell) const { return gas_.velocity(cell); }
   double pressure(std::size_t cell) const { return gas_.fields().p[cell]; }
   const std::vector<double>& pressure() const { return gas_.fields().p; }
@@ -130,7 +129,6 @@ class FlowSolver {
  private:
   StepStats stats(const GasStepStats& s) const;
   double continuity_error() const;
-  const Patch& patch(const std::string& name) const;
 
   FlowSettings settings_;
   GasSolver gas_;

@@ -58,6 +58,7 @@ class GasSolver {
   GasStepStats solve_steady(int max_iterations, double tolerance, const std::function<void(const GasStepStats&)>& each = {});
 
   const FvMesh& mesh() const { return mesh_; }
+  const Patch& patch(const std::string& name) const;  // throws naming it if there is none
   const GasFields& fields() const { return now_; }
   const std::vector<double>& volumes() const { return motion_.J; }  // the GCL's cell volumes
   const GasSettings& settings() const { return settings_; }
@@ -108,7 +109,6 @@ class GasSolver {
   void refresh_boundary();
   void start_boundary();  // the initial fields' boundary state and fluxes, from scratch
   void extrapolate_start();
-  const Patch& patch(const std::string& name) const;
 
   void move_grid(double dt, const grid::Grid& grid);
 
