@@ -6,7 +6,10 @@ description: >
   an acoustic Courant number of about 330 in the smallest cells until C_L settles (0.0758
   with the trailing-edge blend, 0.0917 without; xcoarse 0.0763, 8.7 % above rhoCentralFoam
   on that grid, the sign and size of Partita's error on coarse 2-D grids: docs/benchmarks.md).
-  Other grids: --set nodes.fluid.grid.level=xcoarse.
+  Other grids: --set nodes.fluid.grid.level=xcoarse. The far field lies 10 root chords
+  away (the grids' default); at 40, C_L is 6.5 % higher and within 0.4 % of 80's
+  (docs/fluid.md, "The far field's distance"): --set nodes.fluid.grid.far_field=40, and
+  more steps for the larger domain to settle.
 time:
   dt: 0.000166                 # acoustic Courant number about 330 in the smallest cell of the coarse grid
   steps: 500
