@@ -34,6 +34,7 @@ nodes:
       generator: wing
       level: coarse
       trailing_edge_blend: 0.04   # the trailing-edge fan over a few columns: the coarse grid's steps converge (docs/benchmarks.md)
+      far_field: 40               # root chords; at 10 the coupled mode's FSI is 7 % lower (docs/flutter.md)
     deformation: {beta: 0.015625, facmin: 50}
     quality: {min_volume_ratio: 0.05}
   fluid:
