@@ -1,6 +1,7 @@
 """Running a peer or a Partita program for a benchmark: wall time and peak memory of the
 whole process tree (the MPI ranks under mpirun count together)."""
 import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -57,3 +58,16 @@ def run_measured(argv, log, cwd=None, env=None, who="benchmark"):
     if p.returncode != 0:
         sys.exit(f"{who}: {' '.join(argv)} failed (log {log}):\n{text[-3000:]}")
     return wall, max(usage.ru_maxrss, peak[0]) / 1024.0, text
+
+
+def foam_decomposition(procs):
+    """system/decomposeParDict's body for `procs` OpenFOAM ranks. Debian's OpenFOAM 1912
+    ships scotch and metis as stubs only: a geometric split into slabs in z."""
+    return f"numberOfSubdomains {procs}; method simple; simpleCoeffs {{ n (1 1 {procs}); delta 0.001; }}\n"
+
+
+def foam_parallel(application, procs, who="benchmark"):
+    """The command that runs an OpenFOAM application on `procs` MPI ranks (after decomposePar)."""
+    if shutil.which("mpirun") is None:
+        sys.exit(f"{who}: {procs} ranks need mpirun (Debian's openmpi-bin)")
+    return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(procs), application, "-parallel"]
